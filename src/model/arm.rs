@@ -1,0 +1,363 @@
+//! The simulated arm: parameters, inputs and state, and how they advance.
+
+use serde::{Deserialize, Serialize};
+
+use super::activation::{activation_rate, delay_rates, DELAY_STAGES};
+use super::controller::{excitations, pid_output};
+use super::dynamics::{
+    accelerations, external_moments, forearm_axis, gravity_energy, kinetic_energy,
+};
+use super::error::{SetupError, StepError};
+use super::inputs::Inputs;
+use super::integrator::{next_step_end, rk4_step};
+use super::joint::PassiveJoint;
+use super::muscle::{muscle_force, muscles, MuscleProperties, MUSCLE_COUNT};
+use super::outputs::Outputs;
+use super::parameters::Parameters;
+use super::segments::SegmentInertia;
+use super::state::State;
+
+/// The physical constants of one arm, derived from its parameters.
+#[derive(Debug, Clone)]
+pub struct Physics {
+    pub muscles: [MuscleProperties; MUSCLE_COUNT],
+    pub segments: SegmentInertia,
+    pub elbow_joint: PassiveJoint,
+    pub forearm_joint: PassiveJoint,
+}
+
+impl Physics {
+    /// The cited anatomy, scaled and loaded as the parameters say.
+    pub fn new(parameters: &Parameters) -> Self {
+        Physics {
+            muscles: muscles(),
+            segments: SegmentInertia::new(
+                parameters.segment_mass_scale,
+                parameters.hand_payload_mass,
+            ),
+            elbow_joint: PassiveJoint::elbow(),
+            forearm_joint: PassiveJoint::forearm(),
+        }
+    }
+}
+
+/// Everything needed to continue a simulation exactly: what an FMU state holds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ArmSnapshot {
+    pub parameters: Parameters,
+    pub inputs: Inputs,
+    pub state: State,
+    pub start_time: f64,
+    pub time: f64,
+}
+
+/// The forearm with its muscles and controller.
+#[derive(Debug, Clone)]
+pub struct Arm {
+    parameters: Parameters,
+    physics: Physics,
+    inputs: Inputs,
+    state: State,
+    start_time: f64,
+    time: f64,
+    outputs: Outputs,
+}
+
+impl Arm {
+    /// An arm at its start posture at `start_time`, at rest, with the
+    /// controller's states consistent with the inputs (no derivative kick, and
+    /// delayed and active states equal to the initial excitation).
+    pub fn new(parameters: Parameters, inputs: Inputs, start_time: f64) -> Result<Arm, SetupError> {
+        parameters.validate()?;
+        inputs.validate()?;
+        let physics = Physics::new(&parameters);
+        let mut arm = Arm {
+            parameters,
+            physics,
+            inputs,
+            state: State::zero(),
+            start_time,
+            time: start_time,
+            outputs: Outputs::default(),
+        };
+        arm.state.elbow_angle = arm.parameters.elbow_angle_start;
+        arm.state.forearm_angle = arm.parameters.forearm_angle_start;
+        let (elbow_error, forearm_error) = arm.angle_errors(&arm.state);
+        arm.state.elbow_filtered_error = elbow_error;
+        arm.state.forearm_filtered_error = forearm_error;
+        let mut report = Outputs::default();
+        arm.rates(&arm.state, Some(&mut report));
+        arm.state.active_state = report.excitation;
+        arm.state.delayed_excitation = [report.excitation; DELAY_STAGES];
+        arm.refresh_outputs();
+        Ok(arm)
+    }
+
+    /// Restores an arm from a snapshot, checking it as a fresh set-up.
+    pub fn from_snapshot(snapshot: ArmSnapshot) -> Result<Arm, SetupError> {
+        if !(snapshot.state.is_finite()
+            && snapshot.time.is_finite()
+            && snapshot.start_time.is_finite())
+        {
+            return Err(SetupError::NonFiniteState);
+        }
+        let mut arm = Arm::new(snapshot.parameters, snapshot.inputs, snapshot.start_time)?;
+        arm.state = snapshot.state;
+        arm.time = snapshot.time;
+        arm.refresh_outputs();
+        Ok(arm)
+    }
+
+    /// What [`Arm::from_snapshot`] needs to continue exactly from here.
+    pub fn snapshot(&self) -> ArmSnapshot {
+        ArmSnapshot {
+            parameters: self.parameters.clone(),
+            inputs: self.inputs,
+            state: self.state,
+            start_time: self.start_time,
+            time: self.time,
+        }
+    }
+
+    pub fn parameters(&self) -> &Parameters {
+        &self.parameters
+    }
+
+    pub fn physics(&self) -> &Physics {
+        &self.physics
+    }
+
+    /// Mutable physics, for studies that change the passive properties
+    /// (e.g. a frictionless joint in a test).
+    pub fn physics_mut(&mut self) -> &mut Physics {
+        &mut self.physics
+    }
+
+    pub fn inputs(&self) -> &Inputs {
+        &self.inputs
+    }
+
+    /// Sets the inputs held over the next steps, rejecting invalid ones
+    /// (the previous inputs stay in force then).
+    pub fn set_inputs(&mut self, inputs: Inputs) -> Result<(), SetupError> {
+        inputs.validate()?;
+        self.inputs = inputs;
+        self.refresh_outputs();
+        Ok(())
+    }
+
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+
+    /// Replaces the state (for tests and studies that start from a given
+    /// motion); non-finite states are rejected.
+    pub fn set_state(&mut self, state: State) -> Result<(), SetupError> {
+        if !state.is_finite() {
+            return Err(SetupError::NonFiniteState);
+        }
+        self.state = state;
+        self.refresh_outputs();
+        Ok(())
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    pub fn outputs(&self) -> &Outputs {
+        &self.outputs
+    }
+
+    /// Advances by `h` seconds with the inputs held constant, in internal RK4
+    /// steps on the global grid start + k·`solver.step_size` (plus a last
+    /// partial step to end exactly at t + h), so the result does not depend on
+    /// how a host splits time. On error the arm is left as it was.
+    pub fn advance(&mut self, h: f64) -> Result<(), StepError> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(StepError::InvalidStepSize(h));
+        }
+        let end = self.time + h;
+        let step = self.parameters.solver_step_size;
+        let mut time = self.time;
+        let mut state = self.state;
+        while time < end {
+            let next = next_step_end(self.start_time, step, time, end);
+            state = rk4_step(|_, s| self.rates(s, None), time, &state, next - time);
+            if !state.is_finite() {
+                return Err(StepError::NonFiniteState { time });
+            }
+            time = next;
+        }
+        self.state = state;
+        self.time = end;
+        self.refresh_outputs();
+        Ok(())
+    }
+
+    /// Mechanical energy (J): kinetic + gravitational (zero with the forearm
+    /// horizontal) + end-stop potential. Conserved without muscles, damping,
+    /// friction and external loads.
+    pub fn mechanical_energy(&self) -> f64 {
+        let s = &self.state;
+        let segments = &self.physics.segments;
+        kinetic_energy(
+            segments,
+            s.forearm_angle,
+            s.elbow_velocity,
+            s.forearm_velocity,
+        ) + gravity_energy(segments, self.parameters.shoulder_flexion + s.elbow_angle)
+            + self.physics.elbow_joint.end_stop_energy(s.elbow_angle)
+            + self.physics.forearm_joint.end_stop_energy(s.forearm_angle)
+    }
+
+    /// Specified minus actual angles (rad), targets clamped to the range of motion.
+    fn angle_errors(&self, state: &State) -> (f64, f64) {
+        let elbow_range = self.physics.elbow_joint.range;
+        let forearm_range = self.physics.forearm_joint.range;
+        (
+            self.inputs.elbow_target.clamp(elbow_range.0, elbow_range.1) - state.elbow_angle,
+            self.inputs
+                .forearm_target
+                .clamp(forearm_range.0, forearm_range.1)
+                - state.forearm_angle,
+        )
+    }
+
+    fn refresh_outputs(&mut self) {
+        let mut report = Outputs::default();
+        self.rates(&self.state, Some(&mut report));
+        self.outputs = report;
+    }
+
+    /// Rates of change of the whole state; with `report`, also fills the outputs.
+    pub fn rates(&self, state: &State, report: Option<&mut Outputs>) -> State {
+        let p = &self.parameters;
+        let physics = &self.physics;
+        let mut rate = State::zero();
+
+        // Controller: one PID per DOF on the angle error.
+        let (elbow_error, forearm_error) = self.angle_errors(state);
+        let elbow_pid = pid_output(
+            &p.pid_elbow,
+            p.pid_derivative_filter_time,
+            elbow_error,
+            state.elbow_error_integral,
+            state.elbow_filtered_error,
+        );
+        let forearm_pid = pid_output(
+            &p.pid_forearm,
+            p.pid_derivative_filter_time,
+            forearm_error,
+            state.forearm_error_integral,
+            state.forearm_filtered_error,
+        );
+        rate.elbow_error_integral = elbow_pid.integral_rate;
+        rate.forearm_error_integral = forearm_pid.integral_rate;
+        rate.elbow_filtered_error = elbow_pid.filtered_error_rate;
+        rate.forearm_filtered_error = forearm_pid.filtered_error_rate;
+        let excitation = excitations(
+            elbow_pid.output,
+            forearm_pid.output,
+            self.inputs.cocontraction,
+        );
+
+        // Neural delay, then activation dynamics.
+        let delayed = if p.neural_delay > 0.0 {
+            rate.delayed_excitation =
+                delay_rates(&excitation, &state.delayed_excitation, p.neural_delay);
+            state.delayed_excitation[DELAY_STAGES - 1]
+        } else {
+            excitation
+        };
+        let active = if p.activation_dynamics_enabled {
+            for ((rate, &excitation), &active_state) in rate
+                .active_state
+                .iter_mut()
+                .zip(&delayed)
+                .zip(&state.active_state)
+            {
+                *rate = activation_rate(
+                    excitation,
+                    active_state,
+                    p.activation_time_constant,
+                    p.deactivation_time_constant,
+                );
+            }
+            state.active_state.map(|a| a.clamp(0.0, 1.0))
+        } else {
+            delayed
+        };
+
+        // Muscles: tension along each path, moments by its moment arms.
+        let mut force = [0.0; MUSCLE_COUNT];
+        let (mut elbow_muscle_moment, mut forearm_muscle_moment) = (0.0, 0.0);
+        for (m, muscle) in physics.muscles.iter().enumerate() {
+            let path = muscle.path.at(state.elbow_angle, state.forearm_angle);
+            let lengthening_velocity = -(path.elbow_moment_arm * state.elbow_velocity
+                + path.forearm_moment_arm * state.forearm_velocity);
+            let tension = muscle_force(
+                muscle,
+                active[m],
+                path.length,
+                lengthening_velocity,
+                p.muscle_strength_scale,
+            )
+            .tension;
+            force[m] = tension;
+            elbow_muscle_moment += tension * path.elbow_moment_arm;
+            forearm_muscle_moment += tension * path.forearm_moment_arm;
+        }
+
+        // Passive joints, gravity, vehicle motion and hand loads; then motion.
+        let total_flexion = p.shoulder_flexion + state.elbow_angle;
+        let (elbow_external, forearm_external) = external_moments(
+            &physics.segments,
+            total_flexion,
+            &self.inputs.shoulder_acceleration,
+            &self.inputs.hand_force,
+            &self.inputs.hand_moment,
+        );
+        let elbow_moment = elbow_muscle_moment
+            + physics
+                .elbow_joint
+                .moment(state.elbow_angle, state.elbow_velocity)
+            + elbow_external;
+        let forearm_moment = forearm_muscle_moment
+            + physics
+                .forearm_joint
+                .moment(state.forearm_angle, state.forearm_velocity)
+            + forearm_external;
+        let (elbow_acceleration, forearm_acceleration) = accelerations(
+            &physics.segments,
+            state.forearm_angle,
+            state.elbow_velocity,
+            state.forearm_velocity,
+            elbow_moment,
+            forearm_moment,
+        );
+        rate.elbow_angle = state.elbow_velocity;
+        rate.forearm_angle = state.forearm_velocity;
+        rate.elbow_velocity = elbow_acceleration;
+        rate.forearm_velocity = forearm_acceleration;
+
+        if let Some(out) = report {
+            let hand = forearm_axis(total_flexion) * physics.segments.hand_distance;
+            *out = Outputs {
+                elbow_angle: state.elbow_angle,
+                elbow_velocity: state.elbow_velocity,
+                forearm_angle: state.forearm_angle,
+                forearm_velocity: state.forearm_velocity,
+                activation: active,
+                excitation,
+                force,
+                hand_position: [hand.x, hand.y, hand.z],
+                controller_elbow_output: elbow_pid.output,
+                controller_forearm_output: forearm_pid.output,
+                elbow_muscle_moment,
+                forearm_muscle_moment,
+            };
+        }
+        rate
+    }
+}

@@ -1,0 +1,29 @@
+//! The fixed-step classical Runge–Kutta method (RK4) used on the global step grid.
+
+use super::state::State;
+
+/// One RK4 step of size `h` from (`time`, `state`) for the rate function `rate`.
+pub fn rk4_step(rate: impl Fn(f64, &State) -> State, time: f64, state: &State, h: f64) -> State {
+    let k1 = rate(time, state);
+    let k2 = rate(time + 0.5 * h, &state.add_scaled(&k1, 0.5 * h));
+    let k3 = rate(time + 0.5 * h, &state.add_scaled(&k2, 0.5 * h));
+    let k4 = rate(time + h, &state.add_scaled(&k3, h));
+    let mut next = state.add_scaled(&k1, h / 6.0);
+    next = next.add_scaled(&k2, h / 3.0);
+    next = next.add_scaled(&k3, h / 3.0);
+    next.add_scaled(&k4, h / 6.0)
+}
+
+/// The end of the next internal step from `time` towards `end`, on the grid
+/// `start + k·step`: the next grid point, or `end` itself when that comes
+/// first or lies within a millionth of a step of it.
+pub fn next_step_end(start: f64, step: f64, time: f64, end: f64) -> f64 {
+    let tolerance = 1.0e-6 * step;
+    let index = ((time - start + tolerance) / step).floor() + 1.0;
+    let grid = start + index * step;
+    if grid >= end - tolerance {
+        end
+    } else {
+        grid
+    }
+}

@@ -1,0 +1,88 @@
+//! Passive joint properties: range of motion with smooth stiff end stops,
+//! viscous damping and friction of the relaxed joint.
+
+use serde::{Deserialize, Serialize};
+
+/// Elbow flexion range (rad): 0 = full extension; 2.5 rad ≈ 143°, between
+/// Boone & Azen 1979 (≈140° active flexion) and AAOS (150°); MoBL models 130°.
+pub const ELBOW_RANGE: (f64, f64) = (0.0, 2.5);
+/// Pronation range (rad), − = supination: ±1.4 rad ≈ ±80°, pronation 76–80°,
+/// supination 80–82° (Boone & Azen 1979; AAOS), anatomy.md.
+pub const PRONATION_RANGE: (f64, f64) = (-1.4, 1.4);
+
+/// Passive properties of one joint.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PassiveJoint {
+    /// Range of motion (rad).
+    pub range: (f64, f64),
+    /// End-stop moment at the range limit (N·m); it grows by e per
+    /// `end_stop_decay` beyond the limit and decays likewise inside it.
+    pub end_stop_moment: f64,
+    /// Angular length of the end stop's exponential (rad).
+    pub end_stop_decay: f64,
+    /// Viscous damping (N·m·s/rad).
+    pub damping: f64,
+    /// Friction moment of the relaxed joint (N·m), smoothed by tanh.
+    pub friction_moment: f64,
+    /// Velocity scale of the friction smoothing (rad/s).
+    pub friction_velocity: f64,
+}
+
+impl PassiveJoint {
+    /// The elbow: damping 0.1 N·m·s/rad (MoBL-ARMS 4.1 [model], anatomy.md);
+    /// end stop and friction: model assumptions, stiff enough to hold the range
+    /// within 0.05 rad under full activation, friction of the order reported
+    /// for relaxed joints (a few tenths of N·m; value assumed, not measured).
+    pub fn elbow() -> Self {
+        PassiveJoint {
+            range: ELBOW_RANGE,
+            end_stop_moment: 2.0,
+            end_stop_decay: 0.005,
+            damping: 0.1,
+            friction_moment: 0.1,
+            friction_velocity: 0.05,
+        }
+    }
+
+    /// Pronation/supination: damping 0.1 N·m·s/rad (MoBL, anatomy.md); end stop
+    /// and friction: assumptions as for the elbow, scaled to the smaller moments.
+    pub fn forearm() -> Self {
+        PassiveJoint {
+            range: PRONATION_RANGE,
+            end_stop_moment: 1.0,
+            end_stop_decay: 0.005,
+            damping: 0.1,
+            friction_moment: 0.02,
+            friction_velocity: 0.05,
+        }
+    }
+
+    /// End-stop moment at an angle (N·m): pushes back into the range. Smooth
+    /// (analytic) everywhere, negligible away from the limits.
+    pub fn end_stop(&self, angle: f64) -> f64 {
+        let below = ((self.range.0 - angle) / self.end_stop_decay)
+            .min(50.0)
+            .exp();
+        let above = ((angle - self.range.1) / self.end_stop_decay)
+            .min(50.0)
+            .exp();
+        self.end_stop_moment * (below - above)
+    }
+
+    /// Potential energy stored in the end stops (J), with end_stop = −dV/dθ.
+    pub fn end_stop_energy(&self, angle: f64) -> f64 {
+        let below = ((self.range.0 - angle) / self.end_stop_decay).exp();
+        let above = ((angle - self.range.1) / self.end_stop_decay).exp();
+        self.end_stop_moment * self.end_stop_decay * (below + above)
+    }
+
+    /// Damping and friction moment at an angular velocity (N·m).
+    pub fn dissipation(&self, velocity: f64) -> f64 {
+        -self.damping * velocity - self.friction_moment * (velocity / self.friction_velocity).tanh()
+    }
+
+    /// Total passive moment (N·m).
+    pub fn moment(&self, angle: f64, velocity: f64) -> f64 {
+        self.end_stop(angle) + self.dissipation(velocity)
+    }
+}

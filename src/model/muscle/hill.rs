@@ -1,0 +1,90 @@
+//! Hill-type muscle force: contractile element ∥ parallel elastic element on
+//! a rigid tendon, as in MADYMO: F = F_max·(a·f_L(l̃)·f_V(ṽ) + f_PE(l̃)).
+
+use super::MuscleProperties;
+
+/// Width of the Gaussian active force-length curve, exp(−(l̃−1)²/γ):
+/// γ = 0.5 (OpenSim Thelen2003Muscle KshapeActive, as in arm26; anatomy.md).
+pub const FORCE_LENGTH_SHAPE: f64 = 0.5;
+/// Passive force-length exponent k_PE = 4 and strain at F_max ε0 = 0.6
+/// (Thelen 2003, J Biomech Eng 125:70).
+pub const PASSIVE_SHAPE: f64 = 4.0;
+pub const PASSIVE_STRAIN_AT_MAX_FORCE: f64 = 0.6;
+/// Hill's curvature constant of the concentric force-velocity branch,
+/// a/F_max = 0.25 (Hill 1938; MADYMO and Thelen 2003 default).
+pub const HILL_CURVATURE: f64 = 0.25;
+/// Eccentric force plateau f_V(∞) = 1.5 F_max (anatomy.md: 1.4–1.8; Thelen
+/// 2003 uses 1.4, Millard 2013 1.4–1.8).
+pub const ECCENTRIC_FORCE_PLATEAU: f64 = 1.5;
+
+/// Active force-length factor f_L of the normalised fibre length.
+pub fn active_force_length(normalized_fiber_length: f64) -> f64 {
+    let strain = normalized_fiber_length - 1.0;
+    (-strain * strain / FORCE_LENGTH_SHAPE).exp()
+}
+
+/// Passive force-length factor f_PE (0 below the optimal length).
+pub fn passive_force_length(normalized_fiber_length: f64) -> f64 {
+    let strain = normalized_fiber_length - 1.0;
+    if strain <= 0.0 {
+        0.0
+    } else {
+        ((PASSIVE_SHAPE * strain / PASSIVE_STRAIN_AT_MAX_FORCE).exp() - 1.0)
+            / (PASSIVE_SHAPE.exp() - 1.0)
+    }
+}
+
+/// Force-velocity factor f_V of the normalised fibre velocity ṽ = v/v_max
+/// (negative when shortening). Concentric: Hill's hyperbola
+/// (1 + ṽ)/(1 − ṽ/k), zero at ṽ ≤ −1. Eccentric: a hyperbola rising to the
+/// plateau with the same slope at ṽ = 0, so f_V is C¹ there.
+pub fn force_velocity(normalized_fiber_velocity: f64) -> f64 {
+    let v = normalized_fiber_velocity;
+    if v <= -1.0 {
+        0.0
+    } else if v <= 0.0 {
+        (1.0 + v) / (1.0 - v / HILL_CURVATURE)
+    } else {
+        // slope at 0 of the concentric branch: 1 + 1/k
+        let c = (ECCENTRIC_FORCE_PLATEAU - 1.0) / (1.0 + 1.0 / HILL_CURVATURE);
+        (ECCENTRIC_FORCE_PLATEAU * v + c) / (v + c)
+    }
+}
+
+/// The state of one muscle's force at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct MuscleForce {
+    /// Fibre length (m).
+    pub fiber_length: f64,
+    /// Fibre velocity (m/s), + = lengthening.
+    pub fiber_velocity: f64,
+    /// Force along the muscle-tendon path (N), ≥ 0.
+    pub tension: f64,
+}
+
+/// Force of a muscle at the given active state (0–1), path length (m) and
+/// path lengthening velocity (m/s). `strength_scale` multiplies F_max.
+pub fn muscle_force(
+    muscle: &MuscleProperties,
+    active_state: f64,
+    path_length: f64,
+    path_velocity: f64,
+    strength_scale: f64,
+) -> MuscleForce {
+    let cos_pennation = muscle.pennation_angle.cos();
+    let fiber_length = ((path_length - muscle.tendon_slack_length) / cos_pennation).max(0.0);
+    let fiber_velocity = path_velocity / cos_pennation;
+    let normalized_length = fiber_length / muscle.optimal_fiber_length;
+    let normalized_velocity = fiber_velocity / muscle.max_contraction_velocity;
+    let fiber_force = muscle.max_isometric_force
+        * strength_scale
+        * (active_state
+            * active_force_length(normalized_length)
+            * force_velocity(normalized_velocity)
+            + passive_force_length(normalized_length));
+    MuscleForce {
+        fiber_length,
+        fiber_velocity,
+        tension: fiber_force * cos_pennation,
+    }
+}

@@ -1,0 +1,121 @@
+//! Per-muscle properties of the nine muscles.
+//!
+//! Source of every number unless noted: MoBL-ARMS 4.1 (`MOBL_ARMS_41.osim`,
+//! Saul et al. 2015, CMBBE; muscle set of Holzbaur et al. 2005, Ann Biomed
+//! Eng 33:829), as tabulated in anatomy.md: maximum isometric force, optimal
+//! fibre length, tendon slack length, pennation at optimal length, and
+//! muscle-tendon length at elbow 90°, pronation 0.
+
+use super::path::MusclePath;
+use super::path_coefficients as fit;
+use super::{MuscleId, MUSCLE_COUNT};
+
+/// Maximum contraction velocity in optimal fibre lengths per second, the same
+/// for all muscles (Thelen 2003; OpenSim Thelen/Millard default, anatomy.md).
+pub const MAX_CONTRACTION_VELOCITY_IN_OPTIMAL_LENGTHS: f64 = 10.0;
+
+/// Properties of one muscle.
+#[derive(Debug, Clone, Copy)]
+pub struct MuscleProperties {
+    pub id: MuscleId,
+    /// Maximum isometric force F_max (N).
+    pub max_isometric_force: f64,
+    /// Optimal fibre length l_opt (m).
+    pub optimal_fiber_length: f64,
+    /// Tendon slack length (m); the tendon is rigid (MADYMO: no tendon element).
+    pub tendon_slack_length: f64,
+    /// Pennation angle (rad), taken as constant.
+    pub pennation_angle: f64,
+    /// Maximum contraction velocity (m/s).
+    pub max_contraction_velocity: f64,
+    /// Muscle-tendon path over both joints.
+    pub path: MusclePath,
+}
+
+/// One row of the table: name, F_max (N), l_opt (m), tendon slack (m),
+/// pennation (deg), muscle-tendon length at elbow 90°/pronation 0 (m), fit.
+type Row = (
+    MuscleId,
+    f64,
+    f64,
+    f64,
+    f64,
+    f64,
+    &'static [(i32, i32, f64)],
+);
+
+// [model: MOBL_ARMS_41.osim] via anatomy.md; lengths at 90°/0 likewise.
+const TABLE: [Row; MUSCLE_COUNT] = [
+    (
+        MuscleId::BIClong,
+        525.1,
+        0.1157,
+        0.2723,
+        0.0,
+        0.3872,
+        fit::BICLONG,
+    ),
+    (
+        MuscleId::BICshort,
+        316.8,
+        0.1321,
+        0.1923,
+        0.0,
+        0.3061,
+        fit::BICSHORT,
+    ),
+    (
+        MuscleId::TRIlong,
+        771.8,
+        0.1340,
+        0.1430,
+        12.0,
+        0.3122,
+        fit::TRILONG,
+    ),
+    (
+        MuscleId::TRIlat,
+        717.5,
+        0.1138,
+        0.0980,
+        9.0,
+        0.2012,
+        fit::TRILAT,
+    ),
+    (
+        MuscleId::TRImed,
+        717.5,
+        0.1138,
+        0.0908,
+        9.0,
+        0.1888,
+        fit::TRIMED,
+    ),
+    (
+        MuscleId::BRA,
+        1177.37,
+        0.0858,
+        0.0535,
+        0.0,
+        0.1224,
+        fit::BRA,
+    ),
+    (MuscleId::BRD, 276.0, 0.1726, 0.1330, 0.0, 0.2622, fit::BRD),
+    (MuscleId::PT, 557.2, 0.0492, 0.0980, 10.0, 0.1408, fit::PT),
+    (MuscleId::SUP, 379.6, 0.0330, 0.0280, 0.0, 0.0641, fit::SUP),
+];
+
+/// The nine muscles' properties, in [`MuscleId::ALL`] order.
+pub fn muscles() -> [MuscleProperties; MUSCLE_COUNT] {
+    TABLE.map(
+        |(id, f_max, l_opt, l_slack, pennation_deg, l_ref, coefficients)| MuscleProperties {
+            id,
+            max_isometric_force: f_max,
+            optimal_fiber_length: l_opt,
+            tendon_slack_length: l_slack,
+            pennation_angle: pennation_deg.to_radians(),
+            max_contraction_velocity: MAX_CONTRACTION_VELOCITY_IN_OPTIMAL_LENGTHS * l_opt,
+            path: MusclePath::new(l_ref, coefficients),
+        },
+    )
+}

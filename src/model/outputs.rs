@@ -1,0 +1,30 @@
+//! What the model reports after each step.
+
+use serde::{Deserialize, Serialize};
+
+use super::muscle::MUSCLE_COUNT;
+
+/// Outputs (SI units).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Outputs {
+    /// `elbow.angle` (rad), `elbow.velocity` (rad/s).
+    pub elbow_angle: f64,
+    pub elbow_velocity: f64,
+    /// `forearm.angle` (rad), `forearm.velocity` (rad/s).
+    pub forearm_angle: f64,
+    pub forearm_velocity: f64,
+    /// `activation.M` (1): active state of each muscle.
+    pub activation: [f64; MUSCLE_COUNT],
+    /// `excitation.M` (1): the controller's command before delay and dynamics.
+    pub excitation: [f64; MUSCLE_COUNT],
+    /// `force.M` (N): tension along each muscle's path.
+    pub force: [f64; MUSCLE_COUNT],
+    /// `hand.position.x/y/z` (m): hand centre relative to the elbow, world frame.
+    pub hand_position: [f64; 3],
+    /// `controller.elbow.output`, `controller.forearm.output` (1): clamped PID signals.
+    pub controller_elbow_output: f64,
+    pub controller_forearm_output: f64,
+    /// Net muscle moments about the elbow and forearm axes (N·m).
+    pub elbow_muscle_moment: f64,
+    pub forearm_muscle_moment: f64,
+}

@@ -1,0 +1,674 @@
+//! The one declaration of the FMU's variables. Value references, names,
+//! units, causality, variability, bounds and descriptions are written here
+//! once; start values are read from the model's own defaults
+//! ([`Parameters::default`], [`Inputs::default`]). The FMI layer's get/set
+//! and the generated `modelDescription.xml` both come from this table.
+
+use std::sync::OnceLock;
+
+use crate::model::joint::{ELBOW_RANGE, PRONATION_RANGE};
+use crate::model::{inputs, ControllerMode, Inputs, MuscleId, Outputs, Parameters, MUSCLE_COUNT};
+
+/// FMI 2.0 causality.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    Input,
+    Output,
+}
+
+/// FMI 2.0 variability.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    Fixed,
+    Continuous,
+}
+
+/// How a Real variable is read and written.
+#[derive(Clone, Copy)]
+pub enum RealAccess {
+    Parameter(fn(&Parameters) -> f64, fn(&mut Parameters, f64)),
+    Input(fn(&Inputs) -> f64, fn(&mut Inputs, f64)),
+    Output(fn(&Outputs) -> f64),
+    /// One muscle's entry of a per-muscle output array.
+    MuscleOutput(fn(&Outputs) -> &[f64; MUSCLE_COUNT], usize),
+}
+
+/// How a Boolean variable is read and written (parameters only).
+#[derive(Clone, Copy)]
+pub struct BooleanAccess {
+    pub get: fn(&Parameters) -> bool,
+    pub set: fn(&mut Parameters, bool),
+}
+
+/// How an Enumeration (Integer-valued) variable is read and written.
+#[derive(Clone, Copy)]
+pub struct EnumerationAccess {
+    /// The FMI type name declared in TypeDefinitions.
+    pub type_name: &'static str,
+    pub get: fn(&Parameters) -> i32,
+    /// Sets the value; false when it is not one of the items.
+    pub set: fn(&mut Parameters, i32) -> bool,
+}
+
+/// The type-specific part of a variable.
+#[derive(Clone, Copy)]
+pub enum Kind {
+    Real {
+        /// Unit declared in UnitDefinitions ("rad", "N", "1", ...).
+        unit: &'static str,
+        /// Optional display unit ("deg" for angles).
+        display_unit: Option<&'static str>,
+        min: Option<f64>,
+        max: Option<f64>,
+        access: RealAccess,
+    },
+    Boolean(BooleanAccess),
+    Enumeration(EnumerationAccess),
+}
+
+/// One model variable.
+#[derive(Clone)]
+pub struct Variable {
+    /// Value reference, unique within the variable's base type.
+    pub value_reference: u32,
+    pub name: String,
+    pub description: String,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub kind: Kind,
+}
+
+/// Items of the `controller.mode` enumeration: (value, name, description).
+pub const CONTROLLER_MODE_ITEMS: &[(i32, &str, &str)] = &[(
+    1,
+    "paper",
+    "the paper's PID controller, setting the active states directly",
+)];
+
+fn controller_mode_value(mode: ControllerMode) -> i32 {
+    match mode {
+        ControllerMode::Paper => 1,
+    }
+}
+
+fn controller_mode_from(value: i32) -> Option<ControllerMode> {
+    match value {
+        1 => Some(ControllerMode::Paper),
+        _ => None,
+    }
+}
+
+struct Table {
+    variables: Vec<Variable>,
+    next_real: u32,
+    next_boolean: u32,
+    next_integer: u32,
+}
+
+impl Table {
+    fn push(
+        &mut self,
+        name: &str,
+        description: &str,
+        causality: Causality,
+        variability: Variability,
+        kind: Kind,
+    ) {
+        let counter = match kind {
+            Kind::Real { .. } => &mut self.next_real,
+            Kind::Boolean(_) => &mut self.next_boolean,
+            Kind::Enumeration(_) => &mut self.next_integer,
+        };
+        let value_reference = *counter;
+        *counter += 1;
+        self.variables.push(Variable {
+            value_reference,
+            name: name.to_string(),
+            description: description.to_string(),
+            causality,
+            variability,
+            kind,
+        });
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn parameter(
+        &mut self,
+        name: &str,
+        unit: &'static str,
+        min: f64,
+        max: f64,
+        description: &str,
+        get: fn(&Parameters) -> f64,
+        set: fn(&mut Parameters, f64),
+    ) {
+        let display_unit = (unit == "rad").then_some("deg");
+        let kind = Kind::Real {
+            unit,
+            display_unit,
+            min: Some(min),
+            max: Some(max),
+            access: RealAccess::Parameter(get, set),
+        };
+        self.push(
+            name,
+            description,
+            Causality::Parameter,
+            Variability::Fixed,
+            kind,
+        );
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn input(
+        &mut self,
+        name: &str,
+        unit: &'static str,
+        min: f64,
+        max: f64,
+        description: &str,
+        get: fn(&Inputs) -> f64,
+        set: fn(&mut Inputs, f64),
+    ) {
+        let display_unit = (unit == "rad").then_some("deg");
+        let kind = Kind::Real {
+            unit,
+            display_unit,
+            min: Some(min),
+            max: Some(max),
+            access: RealAccess::Input(get, set),
+        };
+        self.push(
+            name,
+            description,
+            Causality::Input,
+            Variability::Continuous,
+            kind,
+        );
+    }
+
+    fn output(&mut self, name: &str, unit: &'static str, description: &str, access: RealAccess) {
+        let display_unit = (unit == "rad" || unit == "rad/s").then_some(if unit == "rad" {
+            "deg"
+        } else {
+            "deg/s"
+        });
+        let kind = Kind::Real {
+            unit,
+            display_unit,
+            min: None,
+            max: None,
+            access,
+        };
+        self.push(
+            name,
+            description,
+            Causality::Output,
+            Variability::Continuous,
+            kind,
+        );
+    }
+}
+
+fn build() -> Vec<Variable> {
+    let mut t = Table {
+        variables: Vec::new(),
+        next_real: 1,
+        next_boolean: 1,
+        next_integer: 1,
+    };
+    use Causality::Parameter;
+    use Variability::Fixed;
+
+    // ---- Inputs ----
+    t.input("elbow.target", "rad", -inputs::MAX_TARGET, inputs::MAX_TARGET,
+        "Specified elbow flexion angle (0 = full extension, + flexion); clamped to the range of motion",
+        |i| i.elbow_target, |i, v| i.elbow_target = v);
+    t.input("forearm.target", "rad", -inputs::MAX_TARGET, inputs::MAX_TARGET,
+        "Specified pronation angle (0 = neutral, + pronation, - supination); clamped to the range of motion",
+        |i| i.forearm_target, |i, v| i.forearm_target = v);
+    let f = inputs::MAX_HAND_FORCE;
+    t.input(
+        "hand.force.x",
+        "N",
+        -f,
+        f,
+        "External force on the hand centre, world x (forward)",
+        |i| i.hand_force[0],
+        |i, v| i.hand_force[0] = v,
+    );
+    t.input(
+        "hand.force.y",
+        "N",
+        -f,
+        f,
+        "External force on the hand centre, world y (left)",
+        |i| i.hand_force[1],
+        |i, v| i.hand_force[1] = v,
+    );
+    t.input(
+        "hand.force.z",
+        "N",
+        -f,
+        f,
+        "External force on the hand centre, world z (up)",
+        |i| i.hand_force[2],
+        |i, v| i.hand_force[2] = v,
+    );
+    let m = inputs::MAX_HAND_MOMENT;
+    t.input(
+        "hand.moment.x",
+        "N.m",
+        -m,
+        m,
+        "External moment on the hand, world x",
+        |i| i.hand_moment[0],
+        |i, v| i.hand_moment[0] = v,
+    );
+    t.input(
+        "hand.moment.y",
+        "N.m",
+        -m,
+        m,
+        "External moment on the hand, world y",
+        |i| i.hand_moment[1],
+        |i, v| i.hand_moment[1] = v,
+    );
+    t.input(
+        "hand.moment.z",
+        "N.m",
+        -m,
+        m,
+        "External moment on the hand, world z",
+        |i| i.hand_moment[2],
+        |i, v| i.hand_moment[2] = v,
+    );
+    let a = inputs::MAX_SHOULDER_ACCELERATION;
+    t.input(
+        "shoulder.acceleration.x",
+        "m/s2",
+        -a,
+        a,
+        "Acceleration of the upper arm from vehicle motion, world x (braking: negative)",
+        |i| i.shoulder_acceleration[0],
+        |i, v| i.shoulder_acceleration[0] = v,
+    );
+    t.input(
+        "shoulder.acceleration.y",
+        "m/s2",
+        -a,
+        a,
+        "Acceleration of the upper arm from vehicle motion, world y",
+        |i| i.shoulder_acceleration[1],
+        |i, v| i.shoulder_acceleration[1] = v,
+    );
+    t.input(
+        "shoulder.acceleration.z",
+        "m/s2",
+        -a,
+        a,
+        "Acceleration of the upper arm from vehicle motion, world z",
+        |i| i.shoulder_acceleration[2],
+        |i, v| i.shoulder_acceleration[2] = v,
+    );
+    t.input(
+        "cocontraction",
+        "1",
+        0.0,
+        1.0,
+        "Co-contraction (bracing) level added to every muscle's excitation",
+        |i| i.cocontraction,
+        |i, v| i.cocontraction = v,
+    );
+
+    // ---- Outputs ----
+    use RealAccess::{MuscleOutput, Output};
+    t.output(
+        "elbow.angle",
+        "rad",
+        "Elbow flexion angle (0 = full extension)",
+        Output(|o| o.elbow_angle),
+    );
+    t.output(
+        "elbow.velocity",
+        "rad/s",
+        "Elbow flexion velocity",
+        Output(|o| o.elbow_velocity),
+    );
+    t.output(
+        "forearm.angle",
+        "rad",
+        "Pronation angle (+ pronation, - supination)",
+        Output(|o| o.forearm_angle),
+    );
+    t.output(
+        "forearm.velocity",
+        "rad/s",
+        "Pronation velocity",
+        Output(|o| o.forearm_velocity),
+    );
+    for muscle in MuscleId::ALL {
+        let k = muscle.index();
+        t.output(
+            &format!("activation.{}", muscle.name()),
+            "1",
+            &format!("Active state of {} (0-1)", muscle.name()),
+            MuscleOutput(|o| &o.activation, k),
+        );
+    }
+    for muscle in MuscleId::ALL {
+        let k = muscle.index();
+        t.output(&format!("excitation.{}", muscle.name()), "1",
+            &format!("Controller command (excitation) of {} before neural delay and activation dynamics (0-1)", muscle.name()),
+            MuscleOutput(|o| &o.excitation, k));
+    }
+    for muscle in MuscleId::ALL {
+        let k = muscle.index();
+        t.output(
+            &format!("force.{}", muscle.name()),
+            "N",
+            &format!("Tension of {} along its path", muscle.name()),
+            MuscleOutput(|o| &o.force, k),
+        );
+    }
+    t.output(
+        "hand.position.x",
+        "m",
+        "Hand centre relative to the elbow, world x",
+        Output(|o| o.hand_position[0]),
+    );
+    t.output(
+        "hand.position.y",
+        "m",
+        "Hand centre relative to the elbow, world y",
+        Output(|o| o.hand_position[1]),
+    );
+    t.output(
+        "hand.position.z",
+        "m",
+        "Hand centre relative to the elbow, world z",
+        Output(|o| o.hand_position[2]),
+    );
+    t.output(
+        "controller.elbow.output",
+        "1",
+        "Elbow PID signal, clamped to [-1, 1]",
+        Output(|o| o.controller_elbow_output),
+    );
+    t.output(
+        "controller.forearm.output",
+        "1",
+        "Pronation PID signal, clamped to [-1, 1]",
+        Output(|o| o.controller_forearm_output),
+    );
+
+    // ---- Parameters ----
+    t.parameter(
+        "elbow.angle_start",
+        "rad",
+        ELBOW_RANGE.0,
+        ELBOW_RANGE.1,
+        "Elbow flexion angle at the start time",
+        |p| p.elbow_angle_start,
+        |p, v| p.elbow_angle_start = v,
+    );
+    t.parameter(
+        "forearm.angle_start",
+        "rad",
+        PRONATION_RANGE.0,
+        PRONATION_RANGE.1,
+        "Pronation angle at the start time",
+        |p| p.forearm_angle_start,
+        |p, v| p.forearm_angle_start = v,
+    );
+    t.parameter(
+        "pid.elbow.kp",
+        "1/rad",
+        0.0,
+        1e4,
+        "Elbow PID proportional gain",
+        |p| p.pid_elbow.kp,
+        |p, v| p.pid_elbow.kp = v,
+    );
+    t.parameter(
+        "pid.elbow.ki",
+        "1/(rad.s)",
+        0.0,
+        1e4,
+        "Elbow PID integral gain",
+        |p| p.pid_elbow.ki,
+        |p, v| p.pid_elbow.ki = v,
+    );
+    t.parameter(
+        "pid.elbow.kd",
+        "s/rad",
+        0.0,
+        1e4,
+        "Elbow PID derivative gain",
+        |p| p.pid_elbow.kd,
+        |p, v| p.pid_elbow.kd = v,
+    );
+    t.parameter(
+        "pid.forearm.kp",
+        "1/rad",
+        0.0,
+        1e4,
+        "Pronation PID proportional gain",
+        |p| p.pid_forearm.kp,
+        |p, v| p.pid_forearm.kp = v,
+    );
+    t.parameter(
+        "pid.forearm.ki",
+        "1/(rad.s)",
+        0.0,
+        1e4,
+        "Pronation PID integral gain",
+        |p| p.pid_forearm.ki,
+        |p, v| p.pid_forearm.ki = v,
+    );
+    t.parameter(
+        "pid.forearm.kd",
+        "s/rad",
+        0.0,
+        1e4,
+        "Pronation PID derivative gain",
+        |p| p.pid_forearm.kd,
+        |p, v| p.pid_forearm.kd = v,
+    );
+    t.parameter(
+        "pid.derivative_filter_time",
+        "s",
+        1e-4,
+        1.0,
+        "Time constant of the PID derivative filter",
+        |p| p.pid_derivative_filter_time,
+        |p, v| p.pid_derivative_filter_time = v,
+    );
+    t.parameter(
+        "hand.payload_mass",
+        "kg",
+        0.0,
+        50.0,
+        "Point mass held at the hand centre",
+        |p| p.hand_payload_mass,
+        |p, v| p.hand_payload_mass = v,
+    );
+    t.parameter(
+        "shoulder.flexion",
+        "rad",
+        -1.0,
+        3.2,
+        "Upper-arm flexion about -y (0 = hanging vertically)",
+        |p| p.shoulder_flexion,
+        |p, v| p.shoulder_flexion = v,
+    );
+    t.push("activation_dynamics.enabled",
+        "First-order activation dynamics from excitation to active state (false: the paper's direct setting)",
+        Parameter, Fixed,
+        Kind::Boolean(BooleanAccess {
+            get: |p| p.activation_dynamics_enabled,
+            set: |p, v| p.activation_dynamics_enabled = v,
+        }));
+    t.parameter(
+        "activation_dynamics.activation_time_constant",
+        "s",
+        1e-3,
+        0.5,
+        "Activation time constant",
+        |p| p.activation_time_constant,
+        |p, v| p.activation_time_constant = v,
+    );
+    t.parameter(
+        "activation_dynamics.deactivation_time_constant",
+        "s",
+        1e-3,
+        0.5,
+        "Deactivation time constant",
+        |p| p.deactivation_time_constant,
+        |p, v| p.deactivation_time_constant = v,
+    );
+    t.parameter(
+        "neural_delay",
+        "s",
+        0.0,
+        crate::model::parameters::MAX_NEURAL_DELAY,
+        "Mean neural delay from command to muscle (0 = none)",
+        |p| p.neural_delay,
+        |p, v| p.neural_delay = v,
+    );
+    t.parameter(
+        "muscle.strength_scale",
+        "1",
+        0.0,
+        10.0,
+        "Factor on every muscle's maximum isometric force",
+        |p| p.muscle_strength_scale,
+        |p, v| p.muscle_strength_scale = v,
+    );
+    t.parameter(
+        "segment.mass_scale",
+        "1",
+        0.1,
+        10.0,
+        "Factor on forearm and hand mass and inertia",
+        |p| p.segment_mass_scale,
+        |p, v| p.segment_mass_scale = v,
+    );
+    let (step_min, step_max) = crate::model::parameters::SOLVER_STEP_RANGE;
+    t.parameter(
+        "solver.step_size",
+        "s",
+        step_min,
+        step_max,
+        "Internal fixed step of the RK4 integrator",
+        |p| p.solver_step_size,
+        |p, v| p.solver_step_size = v,
+    );
+    t.push(
+        "controller.mode",
+        "How the controller commands the muscles",
+        Parameter,
+        Fixed,
+        Kind::Enumeration(EnumerationAccess {
+            type_name: "ControllerMode",
+            get: |p| controller_mode_value(p.controller_mode),
+            set: |p, v| match controller_mode_from(v) {
+                Some(mode) => {
+                    p.controller_mode = mode;
+                    true
+                }
+                None => false,
+            },
+        }),
+    );
+    t.variables
+}
+
+/// All variables, in model-description order.
+pub fn variables() -> &'static [Variable] {
+    static TABLE: OnceLock<Vec<Variable>> = OnceLock::new();
+    TABLE.get_or_init(build)
+}
+
+/// Value-reference lookup tables per base type, built once.
+struct Index {
+    real: Vec<Option<usize>>,
+    boolean: Vec<Option<usize>>,
+    integer: Vec<Option<usize>>,
+}
+
+fn index() -> &'static Index {
+    static INDEX: OnceLock<Index> = OnceLock::new();
+    INDEX.get_or_init(|| {
+        let mut idx = Index {
+            real: Vec::new(),
+            boolean: Vec::new(),
+            integer: Vec::new(),
+        };
+        for (position, v) in variables().iter().enumerate() {
+            let table = match v.kind {
+                Kind::Real { .. } => &mut idx.real,
+                Kind::Boolean(_) => &mut idx.boolean,
+                Kind::Enumeration(_) => &mut idx.integer,
+            };
+            let vr = v.value_reference as usize;
+            if table.len() <= vr {
+                table.resize(vr + 1, None);
+            }
+            table[vr] = Some(position);
+        }
+        idx
+    })
+}
+
+fn lookup(table: &[Option<usize>], vr: u32) -> Option<&'static Variable> {
+    table
+        .get(vr as usize)
+        .copied()
+        .flatten()
+        .map(|i| &variables()[i])
+}
+
+/// The Real variable with this value reference.
+pub fn real(vr: u32) -> Option<&'static Variable> {
+    lookup(&index().real, vr)
+}
+
+/// The Boolean variable with this value reference.
+pub fn boolean(vr: u32) -> Option<&'static Variable> {
+    lookup(&index().boolean, vr)
+}
+
+/// The Integer (Enumeration) variable with this value reference.
+pub fn integer(vr: u32) -> Option<&'static Variable> {
+    lookup(&index().integer, vr)
+}
+
+/// The variable with this name.
+pub fn by_name(name: &str) -> Option<&'static Variable> {
+    variables().iter().find(|v| v.name == name)
+}
+
+impl Variable {
+    /// The start value as written in the model description, from the model's
+    /// defaults; None for outputs (calculated).
+    pub fn start_value(&self) -> Option<String> {
+        let parameters = Parameters::default();
+        let inputs = Inputs::default();
+        match self.kind {
+            Kind::Real { access, .. } => match access {
+                RealAccess::Parameter(get, _) => Some(format_real(get(&parameters))),
+                RealAccess::Input(get, _) => Some(format_real(get(&inputs))),
+                _ => None,
+            },
+            Kind::Boolean(b) => Some((b.get)(&parameters).to_string()),
+            Kind::Enumeration(e) => Some((e.get)(&parameters).to_string()),
+        }
+    }
+}
+
+/// A Real formatted so that parsing it gives back the same f64.
+pub fn format_real(value: f64) -> String {
+    format!("{value:?}")
+}
