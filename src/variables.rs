@@ -6,7 +6,7 @@
 
 use std::sync::OnceLock;
 
-use crate::model::joint::{ELBOW_RANGE, PRONATION_RANGE};
+use crate::model::parameters::ranges;
 use crate::model::{inputs, ControllerMode, Inputs, MuscleId, Outputs, Parameters, MUSCLE_COUNT};
 
 /// FMI 2.0 causality.
@@ -137,8 +137,7 @@ impl Table {
         &mut self,
         name: &str,
         unit: &'static str,
-        min: f64,
-        max: f64,
+        range: (f64, f64),
         description: &str,
         get: fn(&Parameters) -> f64,
         set: fn(&mut Parameters, f64),
@@ -147,8 +146,8 @@ impl Table {
         let kind = Kind::Real {
             unit,
             display_unit,
-            min: Some(min),
-            max: Some(max),
+            min: Some(range.0),
+            max: Some(range.1),
             access: RealAccess::Parameter(get, set),
         };
         self.push(
@@ -407,8 +406,7 @@ fn build() -> Vec<Variable> {
     t.parameter(
         "elbow.angle_start",
         "rad",
-        ELBOW_RANGE.0,
-        ELBOW_RANGE.1,
+        ranges::ELBOW_ANGLE_START,
         "Elbow flexion angle at the start time",
         |p| p.elbow_angle_start,
         |p, v| p.elbow_angle_start = v,
@@ -416,8 +414,7 @@ fn build() -> Vec<Variable> {
     t.parameter(
         "forearm.angle_start",
         "rad",
-        PRONATION_RANGE.0,
-        PRONATION_RANGE.1,
+        ranges::FOREARM_ANGLE_START,
         "Pronation angle at the start time",
         |p| p.forearm_angle_start,
         |p, v| p.forearm_angle_start = v,
@@ -425,8 +422,7 @@ fn build() -> Vec<Variable> {
     t.parameter(
         "pid.elbow.kp",
         "1/rad",
-        0.0,
-        1e4,
+        ranges::PID_GAIN,
         "Elbow PID proportional gain",
         |p| p.pid_elbow.kp,
         |p, v| p.pid_elbow.kp = v,
@@ -434,8 +430,7 @@ fn build() -> Vec<Variable> {
     t.parameter(
         "pid.elbow.ki",
         "1/(rad.s)",
-        0.0,
-        1e4,
+        ranges::PID_GAIN,
         "Elbow PID integral gain",
         |p| p.pid_elbow.ki,
         |p, v| p.pid_elbow.ki = v,
@@ -443,8 +438,7 @@ fn build() -> Vec<Variable> {
     t.parameter(
         "pid.elbow.kd",
         "s/rad",
-        0.0,
-        1e4,
+        ranges::PID_GAIN,
         "Elbow PID derivative gain",
         |p| p.pid_elbow.kd,
         |p, v| p.pid_elbow.kd = v,
@@ -452,8 +446,7 @@ fn build() -> Vec<Variable> {
     t.parameter(
         "pid.forearm.kp",
         "1/rad",
-        0.0,
-        1e4,
+        ranges::PID_GAIN,
         "Pronation PID proportional gain",
         |p| p.pid_forearm.kp,
         |p, v| p.pid_forearm.kp = v,
@@ -461,8 +454,7 @@ fn build() -> Vec<Variable> {
     t.parameter(
         "pid.forearm.ki",
         "1/(rad.s)",
-        0.0,
-        1e4,
+        ranges::PID_GAIN,
         "Pronation PID integral gain",
         |p| p.pid_forearm.ki,
         |p, v| p.pid_forearm.ki = v,
@@ -470,8 +462,7 @@ fn build() -> Vec<Variable> {
     t.parameter(
         "pid.forearm.kd",
         "s/rad",
-        0.0,
-        1e4,
+        ranges::PID_GAIN,
         "Pronation PID derivative gain",
         |p| p.pid_forearm.kd,
         |p, v| p.pid_forearm.kd = v,
@@ -479,8 +470,7 @@ fn build() -> Vec<Variable> {
     t.parameter(
         "pid.derivative_filter_time",
         "s",
-        1e-4,
-        1.0,
+        ranges::PID_DERIVATIVE_FILTER_TIME,
         "Time constant of the PID derivative filter",
         |p| p.pid_derivative_filter_time,
         |p, v| p.pid_derivative_filter_time = v,
@@ -488,8 +478,7 @@ fn build() -> Vec<Variable> {
     t.parameter(
         "hand.payload_mass",
         "kg",
-        0.0,
-        50.0,
+        ranges::HAND_PAYLOAD_MASS,
         "Point mass held at the hand centre",
         |p| p.hand_payload_mass,
         |p, v| p.hand_payload_mass = v,
@@ -497,8 +486,7 @@ fn build() -> Vec<Variable> {
     t.parameter(
         "shoulder.flexion",
         "rad",
-        -1.0,
-        3.2,
+        ranges::SHOULDER_FLEXION,
         "Upper-arm flexion about -y (0 = hanging vertically)",
         |p| p.shoulder_flexion,
         |p, v| p.shoulder_flexion = v,
@@ -513,8 +501,7 @@ fn build() -> Vec<Variable> {
     t.parameter(
         "activation_dynamics.activation_time_constant",
         "s",
-        1e-3,
-        0.5,
+        ranges::ACTIVATION_TIME_CONSTANT,
         "Activation time constant",
         |p| p.activation_time_constant,
         |p, v| p.activation_time_constant = v,
@@ -522,8 +509,7 @@ fn build() -> Vec<Variable> {
     t.parameter(
         "activation_dynamics.deactivation_time_constant",
         "s",
-        1e-3,
-        0.5,
+        ranges::ACTIVATION_TIME_CONSTANT,
         "Deactivation time constant",
         |p| p.deactivation_time_constant,
         |p, v| p.deactivation_time_constant = v,
@@ -531,8 +517,7 @@ fn build() -> Vec<Variable> {
     t.parameter(
         "neural_delay",
         "s",
-        0.0,
-        crate::model::parameters::MAX_NEURAL_DELAY,
+        ranges::NEURAL_DELAY,
         "Mean neural delay from command to muscle (0 = none)",
         |p| p.neural_delay,
         |p, v| p.neural_delay = v,
@@ -540,8 +525,7 @@ fn build() -> Vec<Variable> {
     t.parameter(
         "muscle.strength_scale",
         "1",
-        0.0,
-        10.0,
+        ranges::MUSCLE_STRENGTH_SCALE,
         "Factor on every muscle's maximum isometric force",
         |p| p.muscle_strength_scale,
         |p, v| p.muscle_strength_scale = v,
@@ -549,18 +533,15 @@ fn build() -> Vec<Variable> {
     t.parameter(
         "segment.mass_scale",
         "1",
-        0.1,
-        10.0,
+        ranges::SEGMENT_MASS_SCALE,
         "Factor on forearm and hand mass and inertia",
         |p| p.segment_mass_scale,
         |p, v| p.segment_mass_scale = v,
     );
-    let (step_min, step_max) = crate::model::parameters::SOLVER_STEP_RANGE;
     t.parameter(
         "solver.step_size",
         "s",
-        step_min,
-        step_max,
+        ranges::SOLVER_STEP_SIZE,
         "Internal fixed step of the RK4 integrator",
         |p| p.solver_step_size,
         |p, v| p.solver_step_size = v,

@@ -8,16 +8,16 @@ pub struct ParameterError {
     /// The parameter's FMU variable name, e.g. `pid.elbow.kp`.
     pub name: &'static str,
     pub value: f64,
-    /// What the value must be, e.g. "finite and > 0".
-    pub requirement: &'static str,
+    /// The accepted range (inclusive).
+    pub range: (f64, f64),
 }
 
 impl fmt::Display for ParameterError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "parameter {} = {} is invalid: it must be {}",
-            self.name, self.value, self.requirement
+            "parameter {} = {} is invalid: it must be finite and within [{}, {}]",
+            self.name, self.value, self.range.0, self.range.1
         )
     }
 }

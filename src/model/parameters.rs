@@ -96,27 +96,36 @@ impl Default for Parameters {
     }
 }
 
-/// The longest neural delay the model represents (s); long-latency reflexes
-/// reach 100 ms (anatomy.md: Lacquaniti & Maioli 1989; reflex literature).
-pub const MAX_NEURAL_DELAY: f64 = 0.2;
-/// Bounds of the internal step (s): below, cost without accuracy gain; above,
-/// the stiff end stops are no longer resolved.
-pub const SOLVER_STEP_RANGE: (f64, f64) = (1.0e-5, 2.0e-3);
+/// Accepted range of each parameter (SI units); the model description's
+/// min/max are these same constants.
+pub mod ranges {
+    use std::f64::consts::PI;
 
-fn check(
-    name: &'static str,
-    value: f64,
-    ok: bool,
-    requirement: &'static str,
-) -> Result<(), ParameterError> {
-    if value.is_finite() && ok {
+    use crate::model::joint::{ELBOW_RANGE, PRONATION_RANGE};
+
+    pub const ELBOW_ANGLE_START: (f64, f64) = ELBOW_RANGE;
+    pub const FOREARM_ANGLE_START: (f64, f64) = PRONATION_RANGE;
+    pub const PID_GAIN: (f64, f64) = (0.0, 1.0e4);
+    pub const PID_DERIVATIVE_FILTER_TIME: (f64, f64) = (1.0e-4, 1.0);
+    pub const HAND_PAYLOAD_MASS: (f64, f64) = (0.0, 50.0);
+    /// Any orientation of the upper arm in the sagittal plane.
+    pub const SHOULDER_FLEXION: (f64, f64) = (-PI, PI);
+    pub const ACTIVATION_TIME_CONSTANT: (f64, f64) = (1.0e-3, 0.5);
+    /// Up to the longest reflex loops: long-latency reflexes reach 100 ms
+    /// (anatomy.md).
+    pub const NEURAL_DELAY: (f64, f64) = (0.0, 0.2);
+    pub const MUSCLE_STRENGTH_SCALE: (f64, f64) = (0.0, 10.0);
+    pub const SEGMENT_MASS_SCALE: (f64, f64) = (0.1, 10.0);
+    /// Below, cost without accuracy gain; above, the stiff end stops are no
+    /// longer resolved.
+    pub const SOLVER_STEP_SIZE: (f64, f64) = (1.0e-5, 2.0e-3);
+}
+
+fn check(name: &'static str, value: f64, range: (f64, f64)) -> Result<(), ParameterError> {
+    if value.is_finite() && value >= range.0 && value <= range.1 {
         Ok(())
     } else {
-        Err(ParameterError {
-            name,
-            value,
-            requirement,
-        })
+        Err(ParameterError { name, value, range })
     }
 }
 
@@ -124,19 +133,16 @@ impl Parameters {
     /// Checks every parameter; the error names the first invalid one by its
     /// FMU variable name.
     pub fn validate(&self) -> Result<(), ParameterError> {
-        use super::joint::{ELBOW_RANGE, PRONATION_RANGE};
         let p = self;
         check(
             "elbow.angle_start",
             p.elbow_angle_start,
-            (ELBOW_RANGE.0..=ELBOW_RANGE.1).contains(&p.elbow_angle_start),
-            "within the elbow range of motion [0, 2.5] rad",
+            ranges::ELBOW_ANGLE_START,
         )?;
         check(
             "forearm.angle_start",
             p.forearm_angle_start,
-            (PRONATION_RANGE.0..=PRONATION_RANGE.1).contains(&p.forearm_angle_start),
-            "within the pronation range of motion [-1.4, 1.4] rad",
+            ranges::FOREARM_ANGLE_START,
         )?;
         for (name, value) in [
             ("pid.elbow.kp", p.pid_elbow.kp),
@@ -146,66 +152,48 @@ impl Parameters {
             ("pid.forearm.ki", p.pid_forearm.ki),
             ("pid.forearm.kd", p.pid_forearm.kd),
         ] {
-            check(
-                name,
-                value,
-                (0.0..=1.0e4).contains(&value),
-                "finite, >= 0 and <= 1e4",
-            )?;
+            check(name, value, ranges::PID_GAIN)?;
         }
         check(
             "pid.derivative_filter_time",
             p.pid_derivative_filter_time,
-            (1.0e-4..=1.0).contains(&p.pid_derivative_filter_time),
-            "between 1e-4 and 1 s",
+            ranges::PID_DERIVATIVE_FILTER_TIME,
         )?;
         check(
             "hand.payload_mass",
             p.hand_payload_mass,
-            (0.0..=50.0).contains(&p.hand_payload_mass),
-            "between 0 and 50 kg",
+            ranges::HAND_PAYLOAD_MASS,
         )?;
         check(
             "shoulder.flexion",
             p.shoulder_flexion,
-            (-1.0..=3.2).contains(&p.shoulder_flexion),
-            "between -1 and 3.2 rad",
+            ranges::SHOULDER_FLEXION,
         )?;
         check(
             "activation_dynamics.activation_time_constant",
             p.activation_time_constant,
-            (1.0e-3..=0.5).contains(&p.activation_time_constant),
-            "between 1e-3 and 0.5 s",
+            ranges::ACTIVATION_TIME_CONSTANT,
         )?;
         check(
             "activation_dynamics.deactivation_time_constant",
             p.deactivation_time_constant,
-            (1.0e-3..=0.5).contains(&p.deactivation_time_constant),
-            "between 1e-3 and 0.5 s",
+            ranges::ACTIVATION_TIME_CONSTANT,
         )?;
-        check(
-            "neural_delay",
-            p.neural_delay,
-            (0.0..=MAX_NEURAL_DELAY).contains(&p.neural_delay),
-            "between 0 and 0.2 s",
-        )?;
+        check("neural_delay", p.neural_delay, ranges::NEURAL_DELAY)?;
         check(
             "muscle.strength_scale",
             p.muscle_strength_scale,
-            (0.0..=10.0).contains(&p.muscle_strength_scale),
-            "between 0 and 10",
+            ranges::MUSCLE_STRENGTH_SCALE,
         )?;
         check(
             "segment.mass_scale",
             p.segment_mass_scale,
-            (0.1..=10.0).contains(&p.segment_mass_scale),
-            "between 0.1 and 10",
+            ranges::SEGMENT_MASS_SCALE,
         )?;
         check(
             "solver.step_size",
             p.solver_step_size,
-            (SOLVER_STEP_RANGE.0..=SOLVER_STEP_RANGE.1).contains(&p.solver_step_size),
-            "between 1e-5 and 2e-3 s",
+            ranges::SOLVER_STEP_SIZE,
         )?;
         Ok(())
     }
