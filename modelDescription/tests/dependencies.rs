@@ -1,0 +1,106 @@
+//! The declared direct feedthrough matches the model: perturbing an input
+//! changes, without a step, exactly the outputs declared to depend on it.
+
+use activearm::model::{Arm, Inputs, Outputs, Parameters};
+use activearm::variables::{variables, Causality, Kind, RealAccess, Variable};
+use model_description::dependencies::direct_inputs;
+
+fn output_value(v: &Variable, outputs: &Outputs) -> f64 {
+    match v.kind {
+        Kind::Real {
+            access: RealAccess::Output(get),
+            ..
+        } => get(outputs),
+        Kind::Real {
+            access: RealAccess::MuscleOutput(get, k),
+            ..
+        } => get(outputs)[k],
+        _ => unreachable!("{} is no output", v.name),
+    }
+}
+
+fn input_setter(v: &Variable) -> fn(&mut Inputs, f64) {
+    match v.kind {
+        Kind::Real {
+            access: RealAccess::Input(_, set),
+            ..
+        } => set,
+        _ => unreachable!("{} is no input", v.name),
+    }
+}
+
+/// An operating point away from every clamp: small angle errors on both DOFs
+/// and co-contraction, after some motion.
+fn moving_arm(parameters: Parameters) -> Arm {
+    let inputs = Inputs {
+        elbow_target: parameters.elbow_angle_start + 0.01,
+        forearm_target: parameters.forearm_angle_start + 0.01,
+        cocontraction: 0.3,
+        ..Inputs::default()
+    };
+    let mut arm = Arm::new(parameters, inputs, 0.0).expect("valid setup");
+    arm.advance(0.02).unwrap();
+    arm
+}
+
+fn check(parameters: Parameters, declared_must_show: bool) {
+    let outputs: Vec<&Variable> = variables()
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .collect();
+    for input in variables()
+        .iter()
+        .filter(|v| v.causality == Causality::Input)
+    {
+        let mut arm = moving_arm(parameters.clone());
+        let before = *arm.outputs();
+        let mut inputs = *arm.inputs();
+        let value = inputs_value(input, &inputs) + 1e-3;
+        input_setter(input)(&mut inputs, value);
+        arm.set_inputs(inputs).unwrap();
+        let after = *arm.outputs();
+        for output in &outputs {
+            let changed = output_value(output, &before) != output_value(output, &after);
+            let declared = direct_inputs(output).contains(&input.name.as_str());
+            if changed {
+                assert!(
+                    declared,
+                    "{} depends on {} undeclared",
+                    output.name, input.name
+                );
+            }
+            if declared_must_show && declared {
+                assert!(
+                    changed,
+                    "{} declared on {} but not",
+                    output.name, input.name
+                );
+            }
+        }
+    }
+}
+
+fn inputs_value(v: &Variable, inputs: &Inputs) -> f64 {
+    match v.kind {
+        Kind::Real {
+            access: RealAccess::Input(get, _),
+            ..
+        } => get(inputs),
+        _ => unreachable!(),
+    }
+}
+
+#[test]
+fn direct_setting_feeds_through_exactly_as_declared() {
+    check(Parameters::default(), true);
+}
+
+#[test]
+fn activation_dynamics_feed_through_no_more_than_declared() {
+    let parameters = Parameters {
+        activation_dynamics_enabled: true,
+        neural_delay: 0.02,
+        ..Parameters::default()
+    };
+    check(parameters, false);
+}
