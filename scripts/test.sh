@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Every test: formatting, lints, Rust tests, the FMU package and the Python
+# (fmpy, FMU Manipulation Toolbox) suite. Exits non-zero on any failure.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+bash scripts/setup.sh
+
+echo "== cargo fmt --check"
+cargo fmt --all --check
+echo "== cargo clippy"
+cargo clippy --workspace --all-targets -- -D warnings
+
+# The FMI 2.0 headers that fmpy ships, for the header test.
+FMI2_HEADERS_DIR=$(.venv/bin/python -c \
+    'import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), "c-code"))')
+export FMI2_HEADERS_DIR
+
+echo "== cargo test"
+cargo test --workspace
+echo "== package"
+bash scripts/package.sh
+echo "== pytest"
+.venv/bin/python -m pytest tests/python -q
