@@ -17,7 +17,6 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
 ROOT = Path(__file__).resolve().parent.parent
-MUSCLES = ["BIClong", "BICshort", "TRIlong", "TRIlat", "TRImed", "BRA", "BRD", "PT", "SUP"]
 START_ANGLE = 0.2
 FLEXED_ANGLE = 1.8
 JUMP_TIME = 0.1
@@ -30,8 +29,9 @@ def simulate(fmu_path):
     """Runs the scenario; returns a dict of name -> numpy array."""
     md = read_model_description(fmu_path)
     refs = {v.name: v.valueReference for v in md.modelVariables}
+    muscles = [v.name.split(".", 1)[1] for v in md.modelVariables if v.name.startswith("activation.")]
     recorded = ["elbow.angle", "forearm.angle"]
-    recorded += [f"activation.{m}" for m in MUSCLES] + [f"force.{m}" for m in MUSCLES]
+    recorded += [f"activation.{m}" for m in muscles] + [f"force.{m}" for m in muscles]
     unzipped = extract(fmu_path)
     fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipped,
                     modelIdentifier=md.coSimulation.modelIdentifier, instanceName="fast_flexion")
@@ -80,6 +80,10 @@ def movement_time(result):
     return onset, time[peak], end
 
 
+def muscles(result):
+    return [name.split(".", 1)[1] for name in result if name.startswith("activation.")]
+
+
 def write_csv(result, path):
     names = list(result)
     with open(path, "w", newline="") as file:
@@ -102,7 +106,7 @@ def write_plot(result, path):
     top.set_ylabel("angle (deg)")
     top.legend()
     top.grid(True)
-    for m in MUSCLES:
+    for m in muscles(result):
         bottom.plot(time, result[f"activation.{m}"], label=m)
     bottom.set_xlabel("time (s)")
     bottom.set_ylabel("activation (1)")
@@ -132,7 +136,7 @@ def main():
         print(f"movement not completed (onset {onset}, end {end})")
     else:
         print(f"movement time: {end - onset:.3f} s (onset {onset:.3f} s, end {end:.3f} s)")
-    for m in MUSCLES:
+    for m in muscles(result):
         print(f"peak activation {m:9s} {result[f'activation.{m}'].max():.3f}")
 
 
