@@ -1,0 +1,139 @@
+//! The C boundary: the panic-boundary macro and the checks that turn raw
+//! pointers from the host into references.
+
+use std::any::Any;
+use std::ffi::CStr;
+
+use super::instance::Instance;
+use super::types::{fmi2Component, fmi2String};
+
+/// Runs `$body`, turning a panic into `$fallback` after `$on_panic(message)`
+/// (itself guarded). The short form runs `$f` on the instance `$c` through
+/// [`Instance::call`]; a NULL `$c` gives fmi2Error, a panic is logged as
+/// fmi2Fatal, makes the instance fatal and returns fmi2Fatal.
+macro_rules! ffi_boundary {
+    ($call:literal, $c:ident, $f:expr) => {
+        $crate::fmi::boundary::ffi_boundary!(
+            $call,
+            // SAFETY: `$c` is the host's component pointer (see `instance`).
+            |message: &str| unsafe { $crate::fmi::boundary::fatal($c, message) },
+            $crate::fmi::types::fmi2Status::fmi2Fatal,
+            {
+                // SAFETY: as above; the closure may only use pointers the
+                // standard says are valid for this call.
+                match unsafe { $crate::fmi::boundary::instance($c) } {
+                    Some(instance) => instance.call($call, $f),
+                    None => $crate::fmi::types::fmi2Status::fmi2Error,
+                }
+            }
+        )
+    };
+    ($call:literal, $on_panic:expr, $fallback:expr, $body:block) => {
+        match ::std::panic::catch_unwind(::std::panic::AssertUnwindSafe(|| $body)) {
+            Ok(value) => value,
+            Err(payload) => {
+                let message = $crate::fmi::boundary::panic_message($call, payload.as_ref());
+                let _ = ::std::panic::catch_unwind(::std::panic::AssertUnwindSafe(|| {
+                    ($on_panic)(&message)
+                }));
+                $fallback
+            }
+        }
+    };
+}
+pub(crate) use ffi_boundary;
+
+/// The log line of a panic in `call`.
+pub fn panic_message(call: &str, payload: &(dyn Any + Send)) -> String {
+    let reason = payload
+        .downcast_ref::<&str>()
+        .copied()
+        .or_else(|| payload.downcast_ref::<String>().map(String::as_str))
+        .unwrap_or("unknown cause");
+    format!("{call}: internal error (panic: {reason}); the instance is unusable")
+}
+
+/// Logs a panic through the instance, if `c` is one, and makes it fatal.
+///
+/// # Safety
+/// `c` must be NULL or a pointer returned by `fmi2Instantiate` and not freed.
+pub unsafe fn fatal(c: fmi2Component, message: &str) {
+    if let Some(instance) = instance(c) {
+        instance.enter_fatal(message);
+    }
+}
+
+/// Checks that `ptr` may be read as `len` values of `T`: non-NULL (unless
+/// `len` is 0), aligned, and not larger than the address space allows.
+fn check<T>(ptr: *const T, len: usize, name: &str) -> Result<(), String> {
+    if len == 0 {
+        Ok(())
+    } else if ptr.is_null() {
+        Err(format!("argument {name} is NULL"))
+    } else if !ptr.is_aligned() {
+        Err(format!("argument {name} is misaligned"))
+    } else if !matches!(len.checked_mul(size_of::<T>()), Some(n) if n <= isize::MAX as usize) {
+        Err(format!("argument {name} has an impossible length {len}"))
+    } else {
+        Ok(())
+    }
+}
+
+/// The instance behind a component pointer; None for NULL.
+///
+/// # Safety
+/// `c` must be NULL or a pointer returned by `fmi2Instantiate` and not freed,
+/// with no other reference to the instance alive.
+pub unsafe fn instance<'a>(c: fmi2Component) -> Option<&'a mut Instance> {
+    let ptr = c.cast::<Instance>();
+    check(ptr, 1, "c").ok()?;
+    // SAFETY: checked non-NULL and aligned; validity is the caller's promise.
+    Some(&mut *ptr)
+}
+
+/// `len` values read from the host.
+///
+/// # Safety
+/// Unless NULL (or `len` is 0), `ptr` must point to `len` initialized values.
+pub unsafe fn slice<'a, T>(ptr: *const T, len: usize, name: &str) -> Result<&'a [T], String> {
+    check(ptr, len, name)?;
+    Ok(if len == 0 {
+        &[]
+    } else {
+        std::slice::from_raw_parts(ptr, len)
+    })
+}
+
+/// `len` values written for the host.
+///
+/// # Safety
+/// Unless NULL (or `len` is 0), `ptr` must point to `len` writable values
+/// not aliased by any other argument.
+pub unsafe fn slice_mut<'a, T>(ptr: *mut T, len: usize, name: &str) -> Result<&'a mut [T], String> {
+    check(ptr, len, name)?;
+    Ok(if len == 0 {
+        &mut []
+    } else {
+        std::slice::from_raw_parts_mut(ptr, len)
+    })
+}
+
+/// One value written for the host (an out-parameter).
+///
+/// # Safety
+/// Unless NULL, `ptr` must point to a writable `T`.
+pub unsafe fn out<'a, T>(ptr: *mut T, name: &str) -> Result<&'a mut T, String> {
+    check(ptr, 1, name)?;
+    Ok(&mut *ptr)
+}
+
+/// A string from the host, which must be UTF-8.
+///
+/// # Safety
+/// Unless NULL, `ptr` must point to a NUL-terminated string.
+pub unsafe fn string<'a>(ptr: fmi2String, name: &str) -> Result<&'a str, String> {
+    check(ptr, 1, name)?;
+    CStr::from_ptr(ptr)
+        .to_str()
+        .map_err(|_| format!("argument {name} is not valid UTF-8"))
+}
