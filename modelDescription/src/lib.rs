@@ -4,7 +4,6 @@
 
 pub mod dependencies;
 pub mod documentation;
-pub mod log_categories;
 pub mod units;
 pub mod xml;
 

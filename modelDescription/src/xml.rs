@@ -2,6 +2,7 @@
 
 use std::io;
 
+use activearm::fmi::LOG_CATEGORIES;
 use activearm::variables::{
     variables, Causality, Kind, Variability, Variable, CONTROLLER_MODE_ITEMS,
 };
@@ -9,7 +10,6 @@ use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 
 use crate::dependencies::direct_inputs;
-use crate::log_categories::LOG_CATEGORIES;
 use crate::units::{unit, UNITS};
 
 type Xml = Writer<Vec<u8>>;

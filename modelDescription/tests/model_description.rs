@@ -193,3 +193,20 @@ fn model_structure_lists_every_output() {
         }
     });
 }
+
+#[test]
+fn log_categories_are_the_fmi_layers() {
+    with_document(|doc| {
+        let declared: Vec<(&str, &str)> = doc
+            .descendants()
+            .filter(|n| n.has_tag_name("Category"))
+            .map(|n| {
+                (
+                    n.attribute("name").unwrap(),
+                    n.attribute("description").unwrap(),
+                )
+            })
+            .collect();
+        assert_eq!(declared, activearm::fmi::LOG_CATEGORIES);
+    });
+}
