@@ -49,6 +49,8 @@ pub struct ArmSnapshot {
     pub state: State,
     pub start_time: f64,
     pub time: f64,
+    pub anchor_state: State,
+    pub anchor_time: f64,
 }
 
 /// The forearm with its muscles and controller.
@@ -60,6 +62,12 @@ pub struct Arm {
     state: State,
     start_time: f64,
     time: f64,
+    /// The state at `anchor_time`, the last grid point (or input change) at
+    /// or before `time`; `state` is one RK4 step from it. Steps always start
+    /// from the anchor, so a host's communication points between grid
+    /// points do not change the trajectory.
+    anchor_state: State,
+    anchor_time: f64,
     outputs: Outputs,
 }
 
@@ -78,6 +86,8 @@ impl Arm {
             state: State::zero(),
             start_time,
             time: start_time,
+            anchor_state: State::zero(),
+            anchor_time: start_time,
             outputs: Outputs::default(),
         };
         arm.state.elbow_angle = arm.parameters.elbow_angle_start;
@@ -89,6 +99,7 @@ impl Arm {
         arm.rates(&arm.state, Some(&mut report));
         arm.state.active_state = report.excitation;
         arm.state.delayed_excitation = [report.excitation; DELAY_STAGES];
+        arm.anchor_state = arm.state;
         arm.refresh_outputs();
         Ok(arm)
     }
@@ -116,6 +127,8 @@ impl Arm {
             state: self.state,
             start_time: self.start_time,
             time: self.time,
+            anchor_state: self.anchor_state,
+            anchor_time: self.anchor_time,
         }
     }
 
@@ -141,8 +154,13 @@ impl Arm {
     /// (the previous inputs stay in force then).
     pub fn set_inputs(&mut self, inputs: Inputs) -> Result<(), SetupError> {
         inputs.validate()?;
-        self.inputs = inputs;
-        self.refresh_outputs();
+        if inputs != self.inputs {
+            // New inputs act from now on: the trajectory restarts here.
+            self.anchor_state = self.state;
+            self.anchor_time = self.time;
+            self.inputs = inputs;
+            self.refresh_outputs();
+        }
         Ok(())
     }
 
@@ -157,6 +175,8 @@ impl Arm {
             return Err(SetupError::NonFiniteState);
         }
         self.state = state;
+        self.anchor_state = state;
+        self.anchor_time = self.time;
         self.refresh_outputs();
         Ok(())
     }
@@ -170,27 +190,40 @@ impl Arm {
     }
 
     /// Advances by `h` seconds with the inputs held constant, in internal RK4
-    /// steps on the global grid start + k·`solver.step_size` (plus a last
-    /// partial step to end exactly at t + h), so the result does not depend on
-    /// how a host splits time. On error the arm is left as it was.
+    /// steps on the global grid start + k·`solver.step_size`, from the last
+    /// grid point (the anchor) and with a partial step to end exactly at
+    /// t + h. A host that splits time differently gets the same trajectory,
+    /// bit for bit while the inputs change only at grid points. On error the
+    /// arm is left as it was.
     pub fn advance(&mut self, h: f64) -> Result<(), StepError> {
         if !(h.is_finite() && h > 0.0) {
             return Err(StepError::InvalidStepSize(h));
         }
         let end = self.time + h;
         let step = self.parameters.solver_step_size;
-        let mut time = self.time;
-        let mut state = self.state;
-        while time < end {
-            let next = next_step_end(self.start_time, step, time, end);
-            state = rk4_step(|_, s| self.rates(s, None), time, &state, next - time);
+        let (mut anchor_time, mut anchor_state) = (self.anchor_time, self.anchor_state);
+        let state = loop {
+            let (next, on_grid) = next_step_end(self.start_time, step, anchor_time, end);
+            let state = rk4_step(
+                |_, s| self.rates(s, None),
+                anchor_time,
+                &anchor_state,
+                next - anchor_time,
+            );
             if !state.is_finite() {
-                return Err(StepError::NonFiniteState { time });
+                return Err(StepError::NonFiniteState { time: anchor_time });
             }
-            time = next;
-        }
+            if on_grid {
+                (anchor_time, anchor_state) = (next, state);
+            }
+            if next == end {
+                break state;
+            }
+        };
         self.state = state;
         self.time = end;
+        self.anchor_time = anchor_time;
+        self.anchor_state = anchor_state;
         self.refresh_outputs();
         Ok(())
     }

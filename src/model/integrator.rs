@@ -16,14 +16,17 @@ pub fn rk4_step(rate: impl Fn(f64, &State) -> State, time: f64, state: &State, h
 
 /// The end of the next internal step from `time` towards `end`, on the grid
 /// `start + k·step`: the next grid point, or `end` itself when that comes
-/// first or lies within a millionth of a step of it.
-pub fn next_step_end(start: f64, step: f64, time: f64, end: f64) -> f64 {
+/// first or lies within a millionth of a step of it. The flag tells whether
+/// the returned time is (within that tolerance) a grid point.
+pub fn next_step_end(start: f64, step: f64, time: f64, end: f64) -> (f64, bool) {
     let tolerance = 1.0e-6 * step;
     let index = ((time - start + tolerance) / step).floor() + 1.0;
     let grid = start + index * step;
-    if grid >= end - tolerance {
-        end
+    if grid > end + tolerance {
+        (end, false)
+    } else if grid >= end - tolerance {
+        (end, true)
     } else {
-        grid
+        (grid, true)
     }
 }

@@ -31,16 +31,17 @@ pub struct PassiveJoint {
 impl PassiveJoint {
     /// The elbow: damping 0.1 N·m·s/rad (MoBL-ARMS 4.1 [model], anatomy.md);
     /// end stop and friction: model assumptions, stiff enough to hold the range
-    /// within 0.05 rad under full activation, friction of the order reported
-    /// for relaxed joints (a few tenths of N·m; value assumed, not measured).
+    /// within 0.05 rad under full activation; friction 0.02 N·m, small enough
+    /// that the relaxed forearm swings as a lightly damped pendulum for several
+    /// periods, as in pendulum tests of the relaxed elbow (value assumed).
     pub fn elbow() -> Self {
         PassiveJoint {
             range: ELBOW_RANGE,
             end_stop_moment: 2.0,
             end_stop_decay: 0.005,
             damping: 0.1,
-            friction_moment: 0.1,
-            friction_velocity: 0.05,
+            friction_moment: 0.02,
+            friction_velocity: 0.01,
         }
     }
 
@@ -52,8 +53,8 @@ impl PassiveJoint {
             end_stop_moment: 1.0,
             end_stop_decay: 0.005,
             damping: 0.1,
-            friction_moment: 0.02,
-            friction_velocity: 0.05,
+            friction_moment: 0.005,
+            friction_velocity: 0.01,
         }
     }
 

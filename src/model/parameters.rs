@@ -72,12 +72,12 @@ impl Default for Parameters {
             // Tuned on the fast-step scenarios (see tools/ and the report).
             pid_elbow: PidGains {
                 kp: 10.0,
-                ki: 1.0,
+                ki: 20.0,
                 kd: 0.8,
             },
             pid_forearm: PidGains {
                 kp: 5.0,
-                ki: 1.0,
+                ki: 20.0,
                 kd: 0.2,
             },
             pid_derivative_filter_time: 0.01,
@@ -91,7 +91,7 @@ impl Default for Parameters {
             neural_delay: 0.0,
             muscle_strength_scale: 1.0,
             segment_mass_scale: 1.0,
-            solver_step_size: 0.0005,
+            solver_step_size: 0.00025,
         }
     }
 }
@@ -118,7 +118,7 @@ pub mod ranges {
     pub const SEGMENT_MASS_SCALE: (f64, f64) = (0.1, 10.0);
     /// Below, cost without accuracy gain; above, the stiff end stops are no
     /// longer resolved.
-    pub const SOLVER_STEP_SIZE: (f64, f64) = (1.0e-5, 2.0e-3);
+    pub const SOLVER_STEP_SIZE: (f64, f64) = (1.0e-6, 2.0e-3);
 }
 
 fn check(name: &'static str, value: f64, range: (f64, f64)) -> Result<(), ParameterError> {
