@@ -42,20 +42,27 @@ def test_debug_logging_accepts_declared_categories_only(make_instance, model_des
         fmu.slave.setDebugLogging(True, ["noSuchCategory"])
 
 
-def test_unsupported_functions_return_error(make_instance):
+UNSUPPORTED = {
+    "getDirectionalDerivative": lambda f: f.slave.getDirectionalDerivative(
+        [f.refs["elbow.angle"]], [f.refs["elbow.target"]], [1.0]),
+    "setRealInputDerivatives": lambda f: f.slave.setRealInputDerivatives(
+        [f.refs["elbow.target"]], [1], [0.0]),
+    "getRealOutputDerivatives": lambda f: f.slave.getRealOutputDerivatives(
+        [f.refs["elbow.angle"]], [1]),
+    "cancelStep": lambda f: f.slave.cancelStep(),
+}
+
+
+@pytest.mark.parametrize("name", sorted(UNSUPPORTED))
+def test_unsupported_functions_return_error(make_instance, name):
     fmu = make_instance()
     fmu.start()
-    angle = fmu.refs["elbow.angle"]
-    target = fmu.refs["elbow.target"]
-    with pytest.raises(FMICallException):
-        fmu.slave.getDirectionalDerivative([angle], [target], [1.0])
-    with pytest.raises(FMICallException):
-        fmu.slave.setRealInputDerivatives([target], [1], [0.0])
-    with pytest.raises(FMICallException):
-        fmu.slave.getRealOutputDerivatives([angle], [1])
-    with pytest.raises(FMICallException):
-        fmu.slave.cancelStep()
-    # The instance still works after the rejected calls.
+    with pytest.raises(FMICallException) as error:
+        UNSUPPORTED[name](fmu)
+    assert error.value.status == 3  # fmi2Error
+    # After an error the instance is usable again once reset.
+    fmu.slave.reset()
+    fmu.start()
     fmu.slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=1e-3)
 
 
@@ -77,7 +84,7 @@ def test_status_inquiries(make_instance):
             assert error.status in (2, 3), error  # discard or error, never fatal
 
 
-def test_get_and_set_of_every_type(make_instance, model_description):
+def test_get_of_every_type(make_instance, model_description):
     fmu = make_instance()
     fmu.start()
     booleans = [v.valueReference for v in model_description.modelVariables if v.type == "Boolean"]
@@ -86,12 +93,23 @@ def test_get_and_set_of_every_type(make_instance, model_description):
     assert len(fmu.slave.getBoolean(booleans)) == len(booleans)
     assert len(fmu.slave.getInteger(integers)) == len(integers)
     assert fmu.slave.getString([]) == []
+    fmu.slave.setString([], [])
+
+
+INVALID_ACCESS = {
+    "getReal unknown reference": lambda f: f.slave.getReal([100000]),
+    "getString (no String variables)": lambda f: f.slave.getString([1]),
+    "setString (no String variables)": lambda f: f.slave.setString([1], ["x"]),
+    "setBoolean unknown reference": lambda f: f.slave.setBoolean([100000], [True]),
+}
+
+
+@pytest.mark.parametrize("name", sorted(INVALID_ACCESS))
+def test_invalid_access_is_an_error(make_instance, name):
+    fmu = make_instance()
+    fmu.start()
     with pytest.raises(FMICallException):
-        fmu.slave.getReal([100000])
-    with pytest.raises(FMICallException):
-        fmu.slave.getString([1])
-    with pytest.raises(FMICallException):
-        fmu.slave.setString([1], ["x"])
+        INVALID_ACCESS[name](fmu)
 
 
 def test_wrong_guid_fails_to_instantiate(make_instance):
@@ -146,12 +164,17 @@ def test_step_from_the_wrong_time_is_an_error(make_instance):
         fmu.slave.doStep(currentCommunicationPoint=0.5, communicationStepSize=1e-3)
 
 
-def test_invalid_values_are_rejected(make_instance):
+INVALID_VALUES = {
+    "NaN parameter": lambda f: f.set({"elbow.angle_start": float("nan")}),
+    "parameter out of range": lambda f: f.set({"elbow.angle_start": 100.0}),
+    "unknown enumeration item": lambda f: f.set({"controller.mode": 99}),
+    "setting an output": lambda f: f.slave.setReal([f.refs["elbow.angle"]], [0.5]),
+}
+
+
+@pytest.mark.parametrize("name", sorted(INVALID_VALUES))
+def test_invalid_values_are_rejected(make_instance, name):
     fmu = make_instance()
     fmu.instantiate()
     with pytest.raises(FMICallException):
-        fmu.set({"elbow.angle_start": float("nan")})
-    with pytest.raises(FMICallException):
-        fmu.set({"controller.mode": 99})
-    with pytest.raises(FMICallException):
-        fmu.slave.setReal([fmu.refs["elbow.angle"]], [0.5])  # an output
+        INVALID_VALUES[name](fmu)

@@ -1,4 +1,5 @@
-"""After instantiation the binary reports the model description's start values."""
+"""Before any value is set, the binary reports the model description's start
+values (read in initialization mode: FMI 2.0 allows no fmi2Get* before it)."""
 
 import pytest
 
@@ -6,6 +7,8 @@ import pytest
 def test_every_parameter_and_input_starts_at_the_declared_value(make_instance, model_description):
     fmu = make_instance()
     fmu.instantiate()
+    fmu.slave.setupExperiment(startTime=0.0)
+    fmu.slave.enterInitializationMode()
     checked = 0
     for v in model_description.modelVariables:
         if v.causality not in ("parameter", "input"):
