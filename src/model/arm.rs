@@ -108,13 +108,17 @@ impl Arm {
     pub fn from_snapshot(snapshot: ArmSnapshot) -> Result<Arm, SetupError> {
         if !(snapshot.state.is_finite()
             && snapshot.time.is_finite()
-            && snapshot.start_time.is_finite())
+            && snapshot.start_time.is_finite()
+            && snapshot.anchor_state.is_finite()
+            && snapshot.anchor_time.is_finite())
         {
             return Err(SetupError::NonFiniteState);
         }
         let mut arm = Arm::new(snapshot.parameters, snapshot.inputs, snapshot.start_time)?;
         arm.state = snapshot.state;
         arm.time = snapshot.time;
+        arm.anchor_state = snapshot.anchor_state;
+        arm.anchor_time = snapshot.anchor_time;
         arm.refresh_outputs();
         Ok(arm)
     }
