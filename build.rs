@@ -1,7 +1,9 @@
-//! Derives the model's GUID from the variable declaration and the version.
+//! Derives the model's GUID from the variable declaration and the version,
+//! and generates the C header of the FMI API with cbindgen.
 
 use std::env;
 use std::fs;
+use std::path::PathBuf;
 
 fn main() {
     let mut identity = Vec::new();
@@ -17,4 +19,38 @@ fn main() {
     identity.extend(env::var("CARGO_PKG_VERSION").unwrap().into_bytes());
     let guid = uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_OID, &identity);
     println!("cargo:rustc-env=ACTIVEARM_GUID={{{guid}}}");
+
+    generate_header();
+}
+
+/// The target directory: `CARGO_TARGET_DIR`, else four levels above OUT_DIR
+/// (`<target>/<profile>/build/<pkg>-<hash>/out`).
+fn target_dir() -> PathBuf {
+    if let Some(dir) = env::var_os("CARGO_TARGET_DIR") {
+        return PathBuf::from(dir);
+    }
+    let out = PathBuf::from(env::var_os("OUT_DIR").expect("OUT_DIR set by cargo"));
+    out.ancestors().nth(4).map(PathBuf::from).unwrap_or(out)
+}
+
+/// Writes `<target>/include/ActiveArm.h`; a failure is a warning, not an error.
+fn generate_header() {
+    println!("cargo:rerun-if-changed=cbindgen.toml");
+    println!("cargo:rerun-if-changed=src/fmi");
+    let crate_dir = PathBuf::from(env::var_os("CARGO_MANIFEST_DIR").unwrap());
+    let header = target_dir().join("include").join("ActiveArm.h");
+    println!("cargo:rustc-env=ACTIVEARM_HEADER={}", header.display());
+    let result = cbindgen::Config::from_file(crate_dir.join("cbindgen.toml"))
+        .map_err(|e| e.to_string())
+        .and_then(|config| {
+            cbindgen::generate_with_config(&crate_dir, config).map_err(|e| e.to_string())
+        })
+        .and_then(|bindings| {
+            fs::create_dir_all(header.parent().unwrap()).map_err(|e| e.to_string())?;
+            bindings.write_to_file(&header);
+            Ok(())
+        });
+    if let Err(e) = result {
+        println!("cargo:warning=C header not generated: {e}");
+    }
 }

@@ -20,11 +20,11 @@ const CRC_LEN: usize = 4;
 /// Everything an instance needs to continue exactly.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FmuState {
-    machine: MachineState,
-    experiment: Experiment,
-    parameters: Parameters,
-    inputs: Inputs,
-    arm: Option<ArmSnapshot>,
+    pub machine: MachineState,
+    pub experiment: Experiment,
+    pub parameters: Parameters,
+    pub inputs: Inputs,
+    pub arm: Option<ArmSnapshot>,
 }
 
 impl Instance {

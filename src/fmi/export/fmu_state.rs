@@ -30,7 +30,10 @@ unsafe fn store(slot: &mut fmi2FMUstate, new: FmuState) -> Result<(), String> {
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetFMUstate(
+    c: fmi2Component,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
     ffi_boundary!("fmi2GetFMUstate", c, |i| {
         // SAFETY: the host's slot for the state, by the standard.
         let slot = unsafe { out(FMUstate, "FMUstate")? };
@@ -52,7 +55,10 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstat
 
 /// Frees `*FMUstate` and sets it to NULL; a NULL `*FMUstate` is ignored.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe extern "C" fn fmi2FreeFMUstate(
+    c: fmi2Component,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
     ffi_boundary!("fmi2FreeFMUstate", c, |i| {
         i.require(sm::ANY)?;
         // SAFETY: the host's slot holding a state of this FMU or NULL.
