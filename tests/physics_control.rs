@@ -1,0 +1,274 @@
+//! The controller against gravity, the joint limits, the integrator's
+//! independence of the host's step, and parameter validation.
+
+mod common;
+
+use std::f64::consts::FRAC_PI_2;
+
+use activearm::model::joint::{ELBOW_RANGE, PRONATION_RANGE};
+use activearm::model::{Arm, Inputs, MuscleId, Parameters, SetupError, MUSCLE_COUNT};
+use common::{arm, run};
+
+const FLEXORS: [MuscleId; 5] = [
+    MuscleId::BIClong,
+    MuscleId::BICshort,
+    MuscleId::BRA,
+    MuscleId::BRD,
+    MuscleId::PT,
+];
+const EXTENSORS: [MuscleId; 3] = [MuscleId::TRIlong, MuscleId::TRIlat, MuscleId::TRImed];
+
+fn holding(elbow: f64, forearm: f64) -> Arm {
+    let mut p = Parameters::default();
+    p.elbow_angle_start = elbow;
+    p.forearm_angle_start = forearm;
+    arm(p)
+}
+
+#[test]
+fn holds_a_specified_angle_against_gravity() {
+    for (elbow, forearm, payload) in [
+        (FRAC_PI_2, 0.0, 0.0),
+        (1.0, 0.5, 0.0),
+        (FRAC_PI_2, -0.5, 2.0),
+    ] {
+        let mut p = Parameters::default();
+        p.elbow_angle_start = elbow;
+        p.forearm_angle_start = forearm;
+        p.hand_payload_mass = payload;
+        let mut arm = arm(p);
+        let mut activations_in_range = true;
+        run(&mut arm, 4.0, 1e-3, |a| {
+            activations_in_range &= a
+                .outputs()
+                .activation
+                .iter()
+                .all(|x| (0.0..=1.0).contains(x));
+        });
+        let out = arm.outputs();
+        assert!(activations_in_range);
+        assert!(
+            (out.elbow_angle - elbow).abs() <= 1e-3,
+            "elbow error {} at {elbow}",
+            out.elbow_angle - elbow
+        );
+        assert!(
+            (out.forearm_angle - forearm).abs() <= 1e-3,
+            "pronation error at {forearm}"
+        );
+        // Gravity pulls the forearm down: flexors hold it (BRA and BRD take no
+        // pronation role, so they always share the load), extensors rest.
+        for m in [MuscleId::BRA, MuscleId::BRD] {
+            assert!(
+                out.activation[m.index()] > 0.01,
+                "{m:?} must hold: {:?}",
+                out.activation
+            );
+        }
+        let flexor_total: f64 = FLEXORS.iter().map(|m| out.activation[m.index()]).sum();
+        assert!(flexor_total > 0.03, "{:?}", out.activation);
+        for m in EXTENSORS {
+            assert_eq!(out.activation[m.index()], 0.0, "{m:?} must be quiet");
+        }
+    }
+}
+
+#[test]
+fn steps_to_a_new_target() {
+    let mut arm = holding(0.3, 0.0);
+    arm.set_inputs(Inputs::holding(1.2, 0.0)).unwrap();
+    run(&mut arm, 2.0, 1e-3, |_| {});
+    assert!(
+        (arm.outputs().elbow_angle - 1.2).abs() < 1e-2,
+        "{}",
+        arm.outputs().elbow_angle
+    );
+}
+
+/// Angle spans (elbow min, max, forearm min, max) over 1.5 s; `gain` is the
+/// proportional gain of both PIDs, the other gains are off.
+fn extreme(
+    elbow_target: f64,
+    forearm_target: f64,
+    cocontraction: f64,
+    gain: f64,
+) -> (f64, f64, f64, f64) {
+    let mut p = Parameters::default();
+    p.elbow_angle_start = 1.2;
+    for pid in [&mut p.pid_elbow, &mut p.pid_forearm] {
+        pid.kp = gain;
+        pid.ki = 0.0;
+        pid.kd = 0.0;
+    }
+    let mut arm = arm(p);
+    let inputs = Inputs {
+        cocontraction,
+        ..Inputs::holding(elbow_target, forearm_target)
+    };
+    arm.set_inputs(inputs).unwrap();
+    let mut span = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    run(&mut arm, 1.5, 1e-3, |a| {
+        let o = a.outputs();
+        span = (
+            span.0.min(o.elbow_angle),
+            span.1.max(o.elbow_angle),
+            span.2.min(o.forearm_angle),
+            span.3.max(o.forearm_angle),
+        );
+    });
+    span
+}
+
+#[test]
+fn joint_limits_hold_under_full_activation() {
+    let tolerance = 0.05;
+    // Every muscle at full activation (controller off, co-contraction 1):
+    // flexion outweighs extension and drives the elbow into its upper stop.
+    let all_on = extreme(1.2, 0.0, 1.0, 0.0);
+    assert!(
+        all_on.1 <= ELBOW_RANGE.1 + tolerance && all_on.1 > ELBOW_RANGE.1 - 0.1,
+        "{all_on:?}"
+    );
+    // Saturated agonists driven at the limits (targets beyond, clamped to the range).
+    for (elbow, forearm) in [(10.0, 10.0), (-10.0, -10.0)] {
+        let s = extreme(elbow, forearm, 0.0, 1.0e4);
+        assert!(
+            s.0 >= ELBOW_RANGE.0 - tolerance && s.1 <= ELBOW_RANGE.1 + tolerance,
+            "elbow {s:?}"
+        );
+        assert!(
+            s.2 >= PRONATION_RANGE.0 - tolerance && s.3 <= PRONATION_RANGE.1 + tolerance,
+            "forearm {s:?}"
+        );
+    }
+}
+
+/// Elbow and pronation angles every 100 ms over a schedule of piecewise
+/// constant inputs, advanced in communication steps of `step`.
+fn trajectory(step: f64) -> Vec<(f64, f64)> {
+    let mut arm = holding(0.2, 0.0);
+    let mut samples = Vec::new();
+    let schedule = |t: f64| -> Inputs {
+        let elbow = if t < 0.1 {
+            0.2
+        } else if t < 0.5 {
+            1.8
+        } else {
+            0.6
+        };
+        let forearm = if t < 0.7 { 0.0 } else { 0.8 };
+        Inputs {
+            hand_force: [0.0, 0.0, if t >= 1.0 { -9.81 } else { 0.0 }],
+            ..Inputs::holding(elbow, forearm)
+        }
+    };
+    let steps_per_sample = (0.1 / step).round() as usize;
+    for sample in 0..12 {
+        for k in 0..steps_per_sample {
+            let t = sample as f64 * 0.1 + k as f64 * step;
+            arm.set_inputs(schedule(t + 1e-9)).unwrap();
+            arm.advance(step).unwrap();
+        }
+        samples.push((arm.outputs().elbow_angle, arm.outputs().forearm_angle));
+    }
+    samples
+}
+
+#[test]
+fn results_do_not_depend_on_the_host_step() {
+    let reference = trajectory(1e-3);
+    for step in [1e-4, 1e-2, 1e-1] {
+        for (k, (a, b)) in trajectory(step).iter().zip(&reference).enumerate() {
+            assert!(
+                (a.0 - b.0).abs() < 1e-6 && (a.1 - b.1).abs() < 1e-6,
+                "step {step}, sample {k}: {a:?} vs {b:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn activation_dynamics_lag_the_excitation() {
+    let mut p = Parameters::default();
+    p.activation_dynamics_enabled = true;
+    p.neural_delay = 0.025;
+    let mut arm = arm(p);
+    arm.set_inputs(Inputs::holding(1.8, 0.0)).unwrap();
+    arm.advance(0.005).unwrap();
+    let bic = MuscleId::BIClong.index();
+    let early = *arm.outputs();
+    assert!(
+        early.excitation[bic] > 0.5,
+        "the command is immediate: {}",
+        early.excitation[bic]
+    );
+    assert!(
+        early.activation[bic] < 0.05,
+        "the active state lags: {}",
+        early.activation[bic]
+    );
+    run(&mut arm, 0.1, 1e-3, |_| {});
+    assert!(arm.outputs().activation[bic] > 0.3);
+}
+
+#[test]
+fn invalid_parameters_are_named() {
+    let cases: [(&str, fn(&mut Parameters)); 5] = [
+        ("hand.payload_mass", |p| p.hand_payload_mass = -1.0),
+        ("segment.mass_scale", |p| p.segment_mass_scale = 0.0),
+        ("pid.elbow.kp", |p| p.pid_elbow.kp = f64::NAN),
+        ("activation_dynamics.activation_time_constant", |p| {
+            p.activation_time_constant = 0.0
+        }),
+        ("solver.step_size", |p| p.solver_step_size = f64::INFINITY),
+    ];
+    for (name, spoil) in cases {
+        let mut p = Parameters::default();
+        spoil(&mut p);
+        match Arm::new(p, Inputs::default(), 0.0) {
+            Err(SetupError::Parameter(e)) => {
+                assert_eq!(e.name, name);
+                assert!(e.to_string().contains(name));
+            }
+            other => panic!(
+                "{name}: expected a parameter error, got {:?}",
+                other.map(|_| ())
+            ),
+        }
+    }
+    let mut bad_inputs = Inputs::default();
+    bad_inputs.hand_force[2] = f64::NAN;
+    assert!(
+        matches!(Arm::new(Parameters::default(), bad_inputs, 0.0), Err(SetupError::Input(e)) if e.name == "hand.force.z")
+    );
+}
+
+#[test]
+fn outputs_stay_finite_and_in_range_under_extreme_loads() {
+    let mut p = Parameters::default();
+    p.elbow_angle_start = FRAC_PI_2;
+    p.hand_payload_mass = 20.0;
+    let mut arm = arm(p);
+    arm.set_inputs(Inputs {
+        shoulder_acceleration: [-30.0, 0.0, 0.0],
+        cocontraction: 1.0,
+        ..Inputs::holding(FRAC_PI_2, 0.0)
+    })
+    .unwrap();
+    run(&mut arm, 2.0, 1e-3, |a| {
+        let o = a.outputs();
+        assert!(o.elbow_angle.is_finite() && o.forearm_angle.is_finite());
+        assert!(o
+            .activation
+            .iter()
+            .chain(&o.excitation)
+            .all(|x| (0.0..=1.0).contains(x)));
+        assert!(o.force.iter().all(|f| f.is_finite() && *f >= 0.0));
+        assert_eq!(o.activation.len(), MUSCLE_COUNT);
+    });
+}

@@ -1,0 +1,259 @@
+//! Muscle geometry and strength: moment arms by virtual work, MoBL data,
+//! isometric moments against the literature.
+
+use std::f64::consts::FRAC_PI_2;
+
+use activearm::model::controller::MUSCLE_ROLES;
+use activearm::model::joint::{ELBOW_RANGE, PRONATION_RANGE};
+use activearm::model::muscle::{muscle_force, muscles, MuscleId, MuscleProperties};
+
+/// A deterministic spread of poses over the full range of motion.
+fn sampled_poses(count: usize) -> Vec<(f64, f64)> {
+    // Low-discrepancy (golden-ratio) sequence: covers the square evenly.
+    let (a, b) = (0.618_033_988_749_895, 0.754_877_666_246_693);
+    (1..=count)
+        .map(|k| {
+            let u = (k as f64 * a).fract();
+            let v = (k as f64 * b).fract();
+            (
+                ELBOW_RANGE.0 + u * (ELBOW_RANGE.1 - ELBOW_RANGE.0),
+                PRONATION_RANGE.0 + v * (PRONATION_RANGE.1 - PRONATION_RANGE.0),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn moment_arms_are_minus_the_length_gradient() {
+    let h = 1e-6;
+    for muscle in muscles() {
+        for (elbow, forearm) in sampled_poses(100) {
+            let at = muscle.path.at(elbow, forearm);
+            let d_elbow = (muscle.path.at(elbow + h, forearm).length
+                - muscle.path.at(elbow - h, forearm).length)
+                / (2.0 * h);
+            let d_forearm = (muscle.path.at(elbow, forearm + h).length
+                - muscle.path.at(elbow, forearm - h).length)
+                / (2.0 * h);
+            assert!(
+                (at.elbow_moment_arm + d_elbow).abs() < 1e-6,
+                "{:?} elbow at ({elbow}, {forearm}): r {} vs -dl {}",
+                muscle.id,
+                at.elbow_moment_arm,
+                -d_elbow
+            );
+            assert!(
+                (at.forearm_moment_arm + d_forearm).abs() < 1e-6,
+                "{:?} pronation at ({elbow}, {forearm}): r {} vs -dl {}",
+                muscle.id,
+                at.forearm_moment_arm,
+                -d_forearm
+            );
+        }
+    }
+}
+
+#[test]
+fn path_lengths_match_mobl_at_the_reference_pose() {
+    // MoBL-ARMS 4.1 lengths at elbow 90°, pronation 0 (anatomy.md), in mm.
+    let mobl = [387.2, 306.1, 312.2, 201.2, 188.8, 122.4, 262.2, 140.8, 64.1];
+    for (muscle, length_mm) in muscles().iter().zip(mobl) {
+        let length = muscle.path.at(FRAC_PI_2, 0.0).length;
+        assert!(
+            (length * 1000.0 - length_mm).abs() < 1e-9,
+            "{:?}: {length}",
+            muscle.id
+        );
+    }
+}
+
+/// Rows of a MoBL moment-arm table: (angle in rad, [elbow arms; 9], [pronation arms; 9]) in m.
+fn mobl_table(file: &str) -> Vec<(f64, Vec<f64>, Vec<f64>)> {
+    let text =
+        std::fs::read_to_string(format!("{}/data/{file}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let column = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let elbow_columns: Vec<usize> = MuscleId::ALL
+        .iter()
+        .map(|m| column(&format!("{}_r_elbow_mm", m.name())))
+        .collect();
+    let prosup_columns: Vec<usize> = MuscleId::ALL
+        .iter()
+        .map(|m| column(&format!("{}_r_prosup_mm", m.name())))
+        .collect();
+    lines
+        .map(|line| {
+            let cells: Vec<f64> = line.split(',').map(|c| c.parse().unwrap()).collect();
+            (
+                cells[0].to_radians(),
+                elbow_columns.iter().map(|&c| cells[c] / 1000.0).collect(),
+                prosup_columns.iter().map(|&c| cells[c] / 1000.0).collect(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn moment_arms_follow_the_mobl_tables() {
+    let set = muscles();
+    let check = |muscle: &MuscleProperties, pose: (f64, f64), expected: (f64, f64)| {
+        let at = muscle.path.at(pose.0, pose.1);
+        // The fit's RMSE is below 1 mm; the smooth fit deliberately does not
+        // follow MoBL's wrapping kinks (BRD near 10–15°, TRI near 70–80°,
+        // anatomy.md), where single points differ by up to 4 mm.
+        assert!(
+            (at.elbow_moment_arm - expected.0).abs() < 4e-3
+                && (at.forearm_moment_arm - expected.1).abs() < 4e-3,
+            "{:?} at {pose:?}: model ({}, {}) vs MoBL {expected:?}",
+            muscle.id,
+            at.elbow_moment_arm,
+            at.forearm_moment_arm
+        );
+    };
+    for (elbow, r_elbow, r_prosup) in mobl_table("momentarms_mobl_elbow.csv") {
+        for (k, muscle) in set.iter().enumerate() {
+            check(muscle, (elbow, 0.0), (r_elbow[k], r_prosup[k]));
+        }
+    }
+    for (forearm, r_elbow, r_prosup) in mobl_table("momentarms_mobl_prosup.csv") {
+        for (k, muscle) in set.iter().enumerate() {
+            check(muscle, (FRAC_PI_2, forearm), (r_elbow[k], r_prosup[k]));
+        }
+    }
+}
+
+#[test]
+fn muscle_roles_match_the_anatomy() {
+    let set = muscles();
+    let arms = |id: MuscleId, elbow: f64, forearm: f64| {
+        let at = set[id.index()].path.at(elbow, forearm);
+        (at.elbow_moment_arm, at.forearm_moment_arm)
+    };
+    for (elbow, forearm) in [(0.5, 0.0), (FRAC_PI_2, -0.8), (2.0, 0.8)] {
+        let bic = arms(MuscleId::BIClong, elbow, forearm);
+        assert!(
+            bic.0 > 0.0 && bic.1 < 0.0,
+            "BIC flexes and supinates: {bic:?}"
+        );
+        let pt = arms(MuscleId::PT, elbow, forearm);
+        assert!(
+            pt.0 > 0.0 && pt.0 < bic.0 && pt.1 > 0.0,
+            "PT flexes weakly and pronates: {pt:?}"
+        );
+        let sup = arms(MuscleId::SUP, elbow, forearm);
+        assert!(sup.0 == 0.0 && sup.1 < 0.0, "SUP only supinates: {sup:?}");
+        let tri = arms(MuscleId::TRIlat, elbow, forearm);
+        assert!(tri.0 < 0.0 && tri.1 == 0.0, "TRI only extends: {tri:?}");
+    }
+    // BRD pronates a supinated forearm and supinates a pronated one (anatomy.md).
+    assert!(arms(MuscleId::BRD, FRAC_PI_2, -1.0).1 > 0.0);
+    assert!(arms(MuscleId::BRD, FRAC_PI_2, 1.0).1 < 0.0);
+    // The controller's role table agrees with the moment arms' signs at 90°/0.
+    for muscle in MuscleId::ALL {
+        let (r_elbow, r_forearm) = arms(muscle, FRAC_PI_2, 0.0);
+        let role = MUSCLE_ROLES[muscle.index()];
+        assert!(
+            role.elbow == 0.0 || role.elbow * r_elbow > 0.0,
+            "{muscle:?} elbow role"
+        );
+        assert!(
+            role.forearm == 0.0 || role.forearm * r_forearm > 0.0,
+            "{muscle:?} pronation role"
+        );
+    }
+}
+
+/// Isometric moment (N·m) about the elbow or forearm axis of the muscles
+/// whose moment arm there has the given sign, all at full activation.
+fn isometric_moment(elbow: f64, forearm: f64, about_elbow: bool, sign: f64) -> f64 {
+    muscles()
+        .iter()
+        .map(|m| {
+            let at = m.path.at(elbow, forearm);
+            let arm = if about_elbow {
+                at.elbow_moment_arm
+            } else {
+                at.forearm_moment_arm
+            };
+            if arm * sign > 0.0 {
+                muscle_force(m, 1.0, at.length, 0.0, 1.0).tension * arm
+            } else {
+                0.0
+            }
+        })
+        .sum()
+}
+
+#[test]
+fn flexion_strength_peaks_near_90_degrees_within_the_literature_range() {
+    let angles: Vec<f64> = (0..=140).map(|d| (d as f64).to_radians()).collect();
+    let moments: Vec<f64> = angles
+        .iter()
+        .map(|&a| isometric_moment(a, 0.0, true, 1.0))
+        .collect();
+    let (peak_index, peak) =
+        moments.iter().enumerate().fold(
+            (0, 0.0),
+            |best, (i, &m)| if m > best.1 { (i, m) } else { best },
+        );
+    let peak_angle = angles[peak_index].to_degrees();
+    // Adult men: 60–90 N·m (anatomy.md [lit]); MoBL: 89 N·m at 90°.
+    assert!(
+        (60.0..=90.0).contains(&peak),
+        "peak flexion moment {peak} N·m"
+    );
+    assert!(
+        (75.0..=105.0).contains(&peak_angle),
+        "peak at {peak_angle}°"
+    );
+    assert!(
+        moments[0] < 0.5 * peak,
+        "weaker when extended: {}",
+        moments[0]
+    );
+}
+
+#[test]
+fn extension_pronation_and_supination_strength() {
+    let extension = -isometric_moment(FRAC_PI_2, 0.0, true, -1.0);
+    // ≈40 N·m (MoBL), 40–50 N·m in adult men (anatomy.md).
+    assert!(
+        (35.0..=50.0).contains(&extension),
+        "extension {extension} N·m"
+    );
+    let pronation = isometric_moment(FRAC_PI_2, 0.0, false, 1.0);
+    let supination = -isometric_moment(FRAC_PI_2, 0.0, false, -1.0);
+    // MoBL: pronation ≈7, supination ≈15 N·m; adult men 7–10 and 10–15 N·m.
+    assert!(
+        (5.0..=10.0).contains(&pronation),
+        "pronation {pronation} N·m"
+    );
+    assert!(
+        (10.0..=16.0).contains(&supination),
+        "supination {supination} N·m"
+    );
+}
+
+#[test]
+fn force_velocity_and_length_behave() {
+    let m = &muscles()[MuscleId::BRA.index()];
+    let length = m.path.at(FRAC_PI_2, 0.0).length;
+    let isometric = muscle_force(m, 1.0, length, 0.0, 1.0).tension;
+    let shortening = muscle_force(m, 1.0, length, -0.5 * m.max_contraction_velocity, 1.0).tension;
+    let lengthening = muscle_force(m, 1.0, length, 0.5 * m.max_contraction_velocity, 1.0).tension;
+    let too_fast = muscle_force(m, 1.0, length, -2.0 * m.max_contraction_velocity, 1.0).tension;
+    assert!(
+        shortening < 0.25 * isometric && lengthening > isometric && lengthening < 1.5 * isometric
+    );
+    assert_eq!(too_fast, 0.0);
+    assert_eq!(
+        muscle_force(m, 0.0, length, 0.0, 1.0).tension,
+        0.0,
+        "no passive force when short"
+    );
+    assert!(
+        muscle_force(m, 0.0, length + 0.05, 0.0, 1.0).tension > 0.0,
+        "passive force when stretched"
+    );
+}
