@@ -1,5 +1,6 @@
 """Fixtures: the packaged FMU (built by scripts/test.sh before pytest runs)."""
 
+import os
 import shutil
 from pathlib import Path
 
@@ -9,7 +10,8 @@ from fmpy import extract, read_model_description
 from activearm_fmu import Instance
 
 ROOT = Path(__file__).resolve().parents[2]
-FMU_PATH = ROOT / "target" / "fmu" / "ActiveArm.fmu"
+# ACTIVEARM_FMU may name another build of the FMU to test.
+FMU_PATH = Path(os.environ.get("ACTIVEARM_FMU", ROOT / "target" / "fmu" / "ActiveArm.fmu"))
 
 
 @pytest.fixture(scope="session")

@@ -32,6 +32,7 @@ def test_fmutool_check_reports_no_error(fmu_path):
     output = result.stdout + result.stderr
     assert result.returncode == 0, output
     assert not re.search(r"^\s*(ERROR|CRITICAL)\b", output, re.MULTILINE), output
+    assert "compliant with FMI-2.0" in output, output
 
 
 def test_shared_library_needs_only_the_c_runtime(unzipped):
