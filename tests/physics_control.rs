@@ -1,5 +1,7 @@
 //! The controller against gravity, the joint limits, the integrator's
 //! independence of the host's step, and parameter validation.
+// Tests change one or two fields of the default set: clearer as assignments.
+#![allow(clippy::field_reassign_with_default)]
 
 mod common;
 
@@ -218,7 +220,8 @@ fn activation_dynamics_lag_the_excitation() {
 
 #[test]
 fn invalid_parameters_are_named() {
-    let cases: [(&str, fn(&mut Parameters)); 5] = [
+    type Spoil = fn(&mut Parameters);
+    let cases: [(&str, Spoil); 5] = [
         ("hand.payload_mass", |p| p.hand_payload_mass = -1.0),
         ("segment.mass_scale", |p| p.segment_mass_scale = 0.0),
         ("pid.elbow.kp", |p| p.pid_elbow.kp = f64::NAN),

@@ -1,4 +1,6 @@
 //! With the muscles off the forearm is a pendulum of the model's own inertia.
+// Tests change one or two fields of the default set: clearer as assignments.
+#![allow(clippy::field_reassign_with_default)]
 
 mod common;
 

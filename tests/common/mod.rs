@@ -1,5 +1,7 @@
 //! Helpers shared by the physics tests.
 #![allow(dead_code)]
+// Tests change one or two fields of the default set: clearer as assignments.
+#![allow(clippy::field_reassign_with_default)]
 
 use activearm::model::{Arm, Inputs, Parameters};
 
