@@ -137,3 +137,49 @@ pub unsafe fn string<'a>(ptr: fmi2String, name: &str) -> Result<&'a str, String>
         .to_str()
         .map_err(|_| format!("argument {name} is not valid UTF-8"))
 }
+
+#[cfg(test)]
+mod tests {
+    use std::cell::RefCell;
+    use std::ptr;
+
+    use super::*;
+    use crate::fmi::logger::Logger;
+    use crate::fmi::state_machine::MachineState;
+    use crate::fmi::types::fmi2Status;
+
+    #[test]
+    fn a_panic_becomes_the_fallback_and_a_message() {
+        let logged = RefCell::new(String::new());
+        let status = ffi_boundary!(
+            "fmi2Test",
+            |message: &str| *logged.borrow_mut() = message.to_string(),
+            fmi2Status::fmi2Fatal,
+            {
+                let v: Vec<fmi2Status> = Vec::new();
+                v[0]
+            }
+        );
+        assert_eq!(status, fmi2Status::fmi2Fatal);
+        assert!(logged
+            .borrow()
+            .starts_with("fmi2Test: internal error (panic: index out of bounds"));
+    }
+
+    #[test]
+    fn a_panic_in_an_instance_call_makes_it_fatal() {
+        // SAFETY: no callback.
+        let logger = unsafe { Logger::new(None, ptr::null_mut(), "x", false) };
+        let c: fmi2Component = Box::into_raw(Box::new(Instance::new(logger))).cast();
+        let status = ffi_boundary!("fmi2Test", c, |_| panic!("boom"));
+        assert_eq!(status, fmi2Status::fmi2Fatal);
+        // SAFETY: from Box::into_raw above, freed once.
+        let instance = unsafe { Box::from_raw(c.cast::<Instance>()) };
+        assert_eq!(instance.machine_state(), MachineState::Fatal);
+        let c = ptr::null_mut();
+        assert_eq!(
+            ffi_boundary!("fmi2Test", c, |_| panic!("boom")),
+            fmi2Status::fmi2Error
+        );
+    }
+}
