@@ -175,7 +175,10 @@ fn fast_flexion_allocations(h: f64, steps: usize) -> (usize, usize) {
 
 #[test]
 fn the_counter_sees_allocations() {
-    assert_eq!(allocations_in(|| drop(std::hint::black_box(vec![1u8; 16]))), 1);
+    assert_eq!(
+        allocations_in(|| drop(std::hint::black_box(vec![1u8; 16]))),
+        1
+    );
 }
 
 #[test]
