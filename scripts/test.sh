@@ -16,6 +16,10 @@ FMI2_HEADERS_DIR=$(.venv/bin/python -c \
     'import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), "c-code"))')
 export FMI2_HEADERS_DIR
 
+# The shared library itself (cargo test builds only the rlib), for the test
+# that inspects its exported symbols.
+echo "== cargo build --lib"
+cargo build --lib -p activearm
 echo "== cargo test"
 cargo test --workspace
 echo "== package"
