@@ -80,21 +80,30 @@ pub struct Variable {
 }
 
 /// Items of the `controller.mode` enumeration: (value, name, description).
-pub const CONTROLLER_MODE_ITEMS: &[(i32, &str, &str)] = &[(
-    1,
-    "paper",
-    "the paper's PID controller, setting the active states directly",
-)];
+pub const CONTROLLER_MODE_ITEMS: &[(i32, &str, &str)] = &[
+    (
+        1,
+        "paper",
+        "the paper's PID controller on the specified angles",
+    ),
+    (
+        2,
+        "human",
+        "minimum-jerk plan, internal-model feedforward and PID feedback (human.*)",
+    ),
+];
 
 fn controller_mode_value(mode: ControllerMode) -> i32 {
     match mode {
         ControllerMode::Paper => 1,
+        ControllerMode::Human => 2,
     }
 }
 
 fn controller_mode_from(value: i32) -> Option<ControllerMode> {
     match value {
         1 => Some(ControllerMode::Paper),
+        2 => Some(ControllerMode::Human),
         _ => None,
     }
 }
@@ -562,6 +571,70 @@ fn build() -> Vec<Variable> {
                 None => false,
             },
         }),
+    );
+    t.parameter(
+        "human.movement_time",
+        "s",
+        ranges::HUMAN_MOVEMENT_TIME,
+        "Human mode: planned duration of a movement after a step of the specified angle",
+        |p| p.human_movement_time,
+        |p, v| p.human_movement_time = v,
+    );
+    t.parameter(
+        "human.flexion_acceleration_share",
+        "1",
+        ranges::HUMAN_ACCELERATION_SHARE,
+        "Human mode: share of a planned elbow flexion spent accelerating (an extension mirrors it)",
+        |p| p.human_flexion_acceleration_share,
+        |p, v| p.human_flexion_acceleration_share = v,
+    );
+    t.parameter(
+        "human.pid.elbow.kp",
+        "1/rad",
+        ranges::PID_GAIN,
+        "Human mode: elbow feedback proportional gain",
+        |p| p.human_pid_elbow.kp,
+        |p, v| p.human_pid_elbow.kp = v,
+    );
+    t.parameter(
+        "human.pid.elbow.ki",
+        "1/(rad.s)",
+        ranges::PID_GAIN,
+        "Human mode: elbow feedback integral gain",
+        |p| p.human_pid_elbow.ki,
+        |p, v| p.human_pid_elbow.ki = v,
+    );
+    t.parameter(
+        "human.pid.elbow.kd",
+        "s/rad",
+        ranges::PID_GAIN,
+        "Human mode: elbow feedback derivative gain",
+        |p| p.human_pid_elbow.kd,
+        |p, v| p.human_pid_elbow.kd = v,
+    );
+    t.parameter(
+        "human.pid.forearm.kp",
+        "1/rad",
+        ranges::PID_GAIN,
+        "Human mode: pronation feedback proportional gain",
+        |p| p.human_pid_forearm.kp,
+        |p, v| p.human_pid_forearm.kp = v,
+    );
+    t.parameter(
+        "human.pid.forearm.ki",
+        "1/(rad.s)",
+        ranges::PID_GAIN,
+        "Human mode: pronation feedback integral gain",
+        |p| p.human_pid_forearm.ki,
+        |p, v| p.human_pid_forearm.ki = v,
+    );
+    t.parameter(
+        "human.pid.forearm.kd",
+        "s/rad",
+        ranges::PID_GAIN,
+        "Human mode: pronation feedback derivative gain",
+        |p| p.human_pid_forearm.kd,
+        |p, v| p.human_pid_forearm.kd = v,
     );
     t.variables
 }

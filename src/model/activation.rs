@@ -38,3 +38,26 @@ pub fn delay_rates(
     }
     rates
 }
+
+/// The excitation that makes the active state `a` change at `rate` (1/s):
+/// the inverse of [`activation_rate`], the positive root of
+/// (u − a)(u/τ_act + (1 − u)/τ_deact) = rate, clamped to [0, 1].
+pub fn excitation_for(
+    active_state: f64,
+    rate: f64,
+    activation_time_constant: f64,
+    deactivation_time_constant: f64,
+) -> f64 {
+    let alpha = 1.0 / activation_time_constant - 1.0 / deactivation_time_constant;
+    let beta = 1.0 / deactivation_time_constant;
+    let a = active_state;
+    let linear = beta - alpha * a;
+    let constant = -(beta * a + rate);
+    let u = if alpha.abs() < 1e-12 {
+        -constant / linear
+    } else {
+        let discriminant = (linear * linear - 4.0 * alpha * constant).max(0.0);
+        (-linear + discriminant.sqrt()) / (2.0 * alpha)
+    };
+    u.clamp(0.0, 1.0)
+}

@@ -2,8 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::activation::{activation_rate, delay_rates, DELAY_STAGES};
-use super::controller::{excitations, pid_output};
+use super::activation::{activation_rate, delay_rates, excitation_for, DELAY_STAGES};
+use super::controller::{excitations, feedforward, pid_output, MovementPlan};
 use super::dynamics::{
     accelerations, external_moments, forearm_axis, gravity_energy, kinetic_energy,
 };
@@ -13,9 +13,13 @@ use super::integrator::{next_step_end, rk4_step};
 use super::joint::PassiveJoint;
 use super::muscle::{muscle_force, muscles, MuscleProperties, MUSCLE_COUNT};
 use super::outputs::Outputs;
-use super::parameters::Parameters;
+use super::parameters::{ControllerMode, Parameters};
 use super::segments::SegmentInertia;
 use super::state::State;
+
+/// Half-width of the central difference that gives the rate of the
+/// feedforward's active state (s).
+const FEEDFORWARD_DIFFERENCE_STEP: f64 = 1.0e-3;
 
 /// The physical constants of one arm, derived from its parameters.
 #[derive(Debug, Clone)]
@@ -51,6 +55,7 @@ pub struct ArmSnapshot {
     pub time: f64,
     pub anchor_state: State,
     pub anchor_time: f64,
+    pub plans: [MovementPlan; 2],
 }
 
 /// The forearm with its muscles and controller.
@@ -68,6 +73,8 @@ pub struct Arm {
     /// points do not change the trajectory.
     anchor_state: State,
     anchor_time: f64,
+    /// Human mode's movement plans for (elbow, pronation).
+    plans: [MovementPlan; 2],
     outputs: Outputs,
 }
 
@@ -79,6 +86,11 @@ impl Arm {
         parameters.validate()?;
         inputs.validate()?;
         let physics = Physics::new(&parameters);
+        let duration = parameters.human_movement_time;
+        let plans = [
+            MovementPlan::resting(parameters.elbow_angle_start, start_time, duration),
+            MovementPlan::resting(parameters.forearm_angle_start, start_time, duration),
+        ];
         let mut arm = Arm {
             parameters,
             physics,
@@ -88,15 +100,17 @@ impl Arm {
             time: start_time,
             anchor_state: State::zero(),
             anchor_time: start_time,
+            plans,
             outputs: Outputs::default(),
         };
         arm.state.elbow_angle = arm.parameters.elbow_angle_start;
         arm.state.forearm_angle = arm.parameters.forearm_angle_start;
-        let (elbow_error, forearm_error) = arm.angle_errors(&arm.state);
+        arm.replan();
+        let (elbow_error, forearm_error) = arm.angle_errors(start_time, &arm.state);
         arm.state.elbow_filtered_error = elbow_error;
         arm.state.forearm_filtered_error = forearm_error;
         let mut report = Outputs::default();
-        arm.rates(&arm.state, Some(&mut report));
+        arm.rates(start_time, &arm.state, Some(&mut report));
         arm.state.active_state = report.excitation;
         arm.state.delayed_excitation = [report.excitation; DELAY_STAGES];
         arm.anchor_state = arm.state;
@@ -119,6 +133,7 @@ impl Arm {
         arm.time = snapshot.time;
         arm.anchor_state = snapshot.anchor_state;
         arm.anchor_time = snapshot.anchor_time;
+        arm.plans = snapshot.plans;
         arm.refresh_outputs();
         Ok(arm)
     }
@@ -133,6 +148,7 @@ impl Arm {
             time: self.time,
             anchor_state: self.anchor_state,
             anchor_time: self.anchor_time,
+            plans: self.plans,
         }
     }
 
@@ -163,9 +179,30 @@ impl Arm {
             self.anchor_state = self.state;
             self.anchor_time = self.time;
             self.inputs = inputs;
+            self.replan();
             self.refresh_outputs();
         }
         Ok(())
+    }
+
+    /// Human mode: a changed (range-clamped) target starts a new plan from
+    /// where the current plan stands now.
+    fn replan(&mut self) {
+        let (elbow_target, forearm_target) = self.clamped_targets();
+        let [elbow_plan, forearm_plan] = &mut self.plans;
+        if elbow_plan.target != elbow_target {
+            let flexing = elbow_target > elbow_plan.at(self.time).angle;
+            let flexion_share = self.parameters.human_flexion_acceleration_share;
+            let share = if flexing {
+                flexion_share
+            } else {
+                1.0 - flexion_share
+            };
+            *elbow_plan = elbow_plan.replanned(elbow_target, self.time, share);
+        }
+        if forearm_plan.target != forearm_target {
+            *forearm_plan = forearm_plan.replanned(forearm_target, self.time, 0.5);
+        }
     }
 
     pub fn state(&self) -> &State {
@@ -209,7 +246,7 @@ impl Arm {
         let state = loop {
             let (next, on_grid) = next_step_end(self.start_time, step, anchor_time, end);
             let state = rk4_step(
-                |_, s| self.rates(s, None),
+                |t, s| self.rates(t, s, None),
                 anchor_time,
                 &anchor_state,
                 next - anchor_time,
@@ -248,42 +285,96 @@ impl Arm {
             + self.physics.forearm_joint.end_stop_energy(s.forearm_angle)
     }
 
-    /// Specified minus actual angles (rad), targets clamped to the range of motion.
-    fn angle_errors(&self, state: &State) -> (f64, f64) {
+    /// The specified angles clamped to the range of motion (rad).
+    fn clamped_targets(&self) -> (f64, f64) {
         let elbow_range = self.physics.elbow_joint.range;
         let forearm_range = self.physics.forearm_joint.range;
         (
-            self.inputs.elbow_target.clamp(elbow_range.0, elbow_range.1) - state.elbow_angle,
+            self.inputs.elbow_target.clamp(elbow_range.0, elbow_range.1),
             self.inputs
                 .forearm_target
-                .clamp(forearm_range.0, forearm_range.1)
-                - state.forearm_angle,
+                .clamp(forearm_range.0, forearm_range.1),
         )
+    }
+
+    /// The feedback's reference minus the actual angles (rad): the clamped
+    /// target (paper mode) or the plan at `time` (human mode).
+    fn angle_errors(&self, time: f64, state: &State) -> (f64, f64) {
+        let (elbow_reference, forearm_reference) = match self.parameters.controller_mode {
+            ControllerMode::Paper => self.clamped_targets(),
+            ControllerMode::Human => (self.plans[0].at(time).angle, self.plans[1].at(time).angle),
+        };
+        (
+            elbow_reference - state.elbow_angle,
+            forearm_reference - state.forearm_angle,
+        )
+    }
+
+    /// Human mode's feedforward excitation of each muscle at `time`: the
+    /// internal model's active states for the plan one neural delay ahead,
+    /// and, with activation dynamics, the excitations that make the active
+    /// states follow them (the activation dynamics inverted).
+    fn feedforward(&self, time: f64) -> [f64; MUSCLE_COUNT] {
+        let p = &self.parameters;
+        if p.controller_mode != ControllerMode::Human {
+            return [0.0; MUSCLE_COUNT];
+        }
+        let active_at = |t: f64| {
+            feedforward(
+                &self.physics,
+                p.shoulder_flexion,
+                p.muscle_strength_scale,
+                &self.plans[0].at(t),
+                &self.plans[1].at(t),
+            )
+        };
+        let ahead = time + p.neural_delay;
+        if !p.activation_dynamics_enabled {
+            return active_at(ahead);
+        }
+        let before = active_at(ahead - FEEDFORWARD_DIFFERENCE_STEP);
+        let after = active_at(ahead + FEEDFORWARD_DIFFERENCE_STEP);
+        let mut excitation = [0.0; MUSCLE_COUNT];
+        for m in 0..MUSCLE_COUNT {
+            let active = 0.5 * (before[m] + after[m]);
+            let rate = (after[m] - before[m]) / (2.0 * FEEDFORWARD_DIFFERENCE_STEP);
+            excitation[m] = excitation_for(
+                active,
+                rate,
+                p.activation_time_constant,
+                p.deactivation_time_constant,
+            );
+        }
+        excitation
     }
 
     fn refresh_outputs(&mut self) {
         let mut report = Outputs::default();
-        self.rates(&self.state, Some(&mut report));
+        self.rates(self.time, &self.state, Some(&mut report));
         self.outputs = report;
     }
 
-    /// Rates of change of the whole state; with `report`, also fills the outputs.
-    pub fn rates(&self, state: &State, report: Option<&mut Outputs>) -> State {
+    /// Rates of change of the whole state at `time`; with `report`, also
+    /// fills the outputs.
+    pub fn rates(&self, time: f64, state: &State, report: Option<&mut Outputs>) -> State {
         let p = &self.parameters;
         let physics = &self.physics;
         let mut rate = State::zero();
 
-        // Controller: one PID per DOF on the angle error.
-        let (elbow_error, forearm_error) = self.angle_errors(state);
+        // Controller: one PID per DOF on the angle error, plus (human mode)
+        // the feedforward of the internal model.
+        let (elbow_gains, forearm_gains) = p.feedback_gains();
+        let feedforward = self.feedforward(time);
+        let (elbow_error, forearm_error) = self.angle_errors(time, state);
         let elbow_pid = pid_output(
-            &p.pid_elbow,
+            &elbow_gains,
             p.pid_derivative_filter_time,
             elbow_error,
             state.elbow_error_integral,
             state.elbow_filtered_error,
         );
         let forearm_pid = pid_output(
-            &p.pid_forearm,
+            &forearm_gains,
             p.pid_derivative_filter_time,
             forearm_error,
             state.forearm_error_integral,
@@ -293,11 +384,19 @@ impl Arm {
         rate.forearm_error_integral = forearm_pid.integral_rate;
         rate.elbow_filtered_error = elbow_pid.filtered_error_rate;
         rate.forearm_filtered_error = forearm_pid.filtered_error_rate;
-        let excitation = excitations(
+        let mut excitation = excitations(
             elbow_pid.output,
             forearm_pid.output,
             self.inputs.cocontraction,
         );
+        if p.controller_mode == ControllerMode::Human {
+            // Feedforward and feedback add in each muscle's command.
+            let feedback = excitations(elbow_pid.output, forearm_pid.output, 0.0);
+            for m in 0..MUSCLE_COUNT {
+                excitation[m] =
+                    (self.inputs.cocontraction + feedforward[m] + feedback[m]).clamp(0.0, 1.0);
+            }
+        }
 
         // Neural delay, then activation dynamics.
         let delayed = if p.neural_delay > 0.0 {

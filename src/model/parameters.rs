@@ -23,6 +23,11 @@ pub enum ControllerMode {
     /// The paper's controller: one PID per DOF on (specified − actual angle),
     /// muscles set directly by the clamped PID signals.
     Paper,
+    /// Human-like: a step of the specified angle starts a minimum-jerk plan
+    /// (`human.movement_time`); an internal model's feedforward issues the
+    /// command that plan needs, ahead by the neural delay and activation
+    /// time; PID feedback (`human.pid.*`) tracks the plan.
+    Human,
 }
 
 /// All parameters of the model. Defaults: see each field's comment.
@@ -41,6 +46,17 @@ pub struct Parameters {
     pub pid_derivative_filter_time: f64,
     /// `controller.mode`.
     pub controller_mode: ControllerMode,
+    /// `human.movement_time` (s): planned duration of a movement in human mode.
+    pub human_movement_time: f64,
+    /// `human.flexion_acceleration_share` (1): share of a planned elbow
+    /// flexion spent accelerating (an extension mirrors it), so that the
+    /// stronger flexors take the short intense phases — accelerating a
+    /// flexion, braking an extension — and the weaker extensors, helped by
+    /// gravity, the long gentle ones.
+    pub human_flexion_acceleration_share: f64,
+    /// `human.pid.elbow.*`, `human.pid.forearm.*`: feedback gains of human mode.
+    pub human_pid_elbow: PidGains,
+    pub human_pid_forearm: PidGains,
     /// `hand.payload_mass` (kg): a point mass held at the hand centre.
     pub hand_payload_mass: f64,
     /// `shoulder.flexion` (rad): upper-arm flexion about −y (0 = hanging).
@@ -82,6 +98,18 @@ impl Default for Parameters {
             },
             pid_derivative_filter_time: 0.01,
             controller_mode: ControllerMode::Paper,
+            human_movement_time: 0.3,
+            human_flexion_acceleration_share: 0.5,
+            human_pid_elbow: PidGains {
+                kp: 3.0,
+                ki: 10.0,
+                kd: 0.2,
+            },
+            human_pid_forearm: PidGains {
+                kp: 3.0,
+                ki: 10.0,
+                kd: 0.1,
+            },
             hand_payload_mass: 0.0,
             shoulder_flexion: 0.0,
             activation_dynamics_enabled: false,
@@ -119,6 +147,10 @@ pub mod ranges {
     /// Below, cost without accuracy gain; above, the stiff end stops are no
     /// longer resolved.
     pub const SOLVER_STEP_SIZE: (f64, f64) = (1.0e-6, 2.0e-3);
+    /// From the fastest voluntary movements (≈0.1 s for 27°, Wallace & Wright
+    /// 1982, anatomy.md) to slow ones.
+    pub const HUMAN_MOVEMENT_TIME: (f64, f64) = (0.05, 5.0);
+    pub const HUMAN_ACCELERATION_SHARE: (f64, f64) = (0.1, 0.9);
 }
 
 fn check(name: &'static str, value: f64, range: (f64, f64)) -> Result<(), ParameterError> {
@@ -130,6 +162,14 @@ fn check(name: &'static str, value: f64, range: (f64, f64)) -> Result<(), Parame
 }
 
 impl Parameters {
+    /// The feedback gains in force for the controller mode.
+    pub fn feedback_gains(&self) -> (PidGains, PidGains) {
+        match self.controller_mode {
+            ControllerMode::Paper => (self.pid_elbow, self.pid_forearm),
+            ControllerMode::Human => (self.human_pid_elbow, self.human_pid_forearm),
+        }
+    }
+
     /// Checks every parameter; the error names the first invalid one by its
     /// FMU variable name.
     pub fn validate(&self) -> Result<(), ParameterError> {
@@ -151,6 +191,12 @@ impl Parameters {
             ("pid.forearm.kp", p.pid_forearm.kp),
             ("pid.forearm.ki", p.pid_forearm.ki),
             ("pid.forearm.kd", p.pid_forearm.kd),
+            ("human.pid.elbow.kp", p.human_pid_elbow.kp),
+            ("human.pid.elbow.ki", p.human_pid_elbow.ki),
+            ("human.pid.elbow.kd", p.human_pid_elbow.kd),
+            ("human.pid.forearm.kp", p.human_pid_forearm.kp),
+            ("human.pid.forearm.ki", p.human_pid_forearm.ki),
+            ("human.pid.forearm.kd", p.human_pid_forearm.kd),
         ] {
             check(name, value, ranges::PID_GAIN)?;
         }
