@@ -1,0 +1,81 @@
+//! Fuzzes fmi2DeSerializeFMUstate. The first byte picks the mode: raw
+//! bytes as given, or a correct header and CRC around the fuzzer's payload
+//! (so the decoder and the consistency checks behind the CRC are reached).
+//! A state that is accepted must restore and step without a panic.
+#![no_main]
+
+use std::ffi::CString;
+use std::ptr;
+
+use activearm::fmi::*;
+use activearm_fuzz::callbacks;
+use libfuzzer_sys::fuzz_target;
+
+/// The blob format of src/fmi/fmu_state.rs around `payload`.
+fn framed(payload: &[u8]) -> Vec<u8> {
+    let guid = activearm::GUID.as_bytes();
+    let mut bytes = b"ACTVARM\0".to_vec();
+    bytes.extend_from_slice(&fmu_state::FORMAT_VERSION.to_le_bytes());
+    bytes.extend_from_slice(&(guid.len() as u32).to_le_bytes());
+    bytes.extend_from_slice(guid);
+    bytes.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+    bytes.extend_from_slice(payload);
+    let crc = crc32fast::hash(&bytes);
+    bytes.extend_from_slice(&crc.to_le_bytes());
+    bytes
+}
+
+fuzz_target!(|data: &[u8]| {
+    let Some((&mode, rest)) = data.split_first() else {
+        return;
+    };
+    let bytes = if mode & 1 == 0 {
+        rest.to_vec()
+    } else {
+        framed(rest)
+    };
+    let functions = callbacks(true);
+    let guid = CString::new(activearm::GUID).unwrap();
+    // SAFETY: valid pointers throughout.
+    unsafe {
+        let c = fmi2Instantiate(
+            c"fuzz".as_ptr(),
+            fmi2Type::fmi2CoSimulation,
+            guid.as_ptr(),
+            ptr::null(),
+            &functions,
+            0,
+            0,
+        );
+        assert!(!c.is_null());
+        let mut state: fmi2FMUstate = ptr::null_mut();
+        let status = fmi2DeSerializeFMUstate(c, bytes.as_ptr().cast(), bytes.len(), &mut state);
+        if status == fmi2Status::fmi2OK {
+            assert!(!state.is_null());
+            assert_eq!(fmi2SetFMUstate(c, state), fmi2Status::fmi2OK);
+            let mut t = f64::NAN;
+            if fmi2GetRealStatus(c, fmi2StatusKind::fmi2LastSuccessfulTime, &mut t)
+                == fmi2Status::fmi2OK
+            {
+                let status = fmi2DoStep(c, t, 1e-3, 1);
+                assert!(status <= fmi2Status::fmi2Error, "{status:?}");
+            }
+            // Serializing an accepted state again must give an accepted blob.
+            let mut size = 0;
+            assert_eq!(
+                fmi2SerializedFMUstateSize(c, state, &mut size),
+                fmi2Status::fmi2OK
+            );
+            let mut again = vec![0u8; size];
+            assert_eq!(
+                fmi2SerializeFMUstate(c, state, again.as_mut_ptr().cast(), size),
+                fmi2Status::fmi2OK
+            );
+            assert_eq!(fmi2FreeFMUstate(c, &mut state), fmi2Status::fmi2OK);
+        } else {
+            assert_eq!(status, fmi2Status::fmi2Error);
+            assert!(state.is_null());
+        }
+        fmi2FreeInstance(c);
+    }
+});
