@@ -100,7 +100,7 @@ def status(row):
 def tuning_section(path):
     lines = ["## Controller tuning", ""]
     if not path.is_file():
-        return lines + [f"No tuning results ({path.relative_to(ROOT)} missing): run "
+        return lines + [f"No tuning results ({path} missing): run "
                         "`.venv/bin/python tools/tune_pid.py`.", ""]
     doc = json.loads(path.read_text())
     lines += [f"Tool: `tools/tune_pid.py` — {doc.get('method', '')}.", "",
