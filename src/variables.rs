@@ -584,9 +584,17 @@ fn build() -> Vec<Variable> {
         "human.flexion_acceleration_share",
         "1",
         ranges::HUMAN_ACCELERATION_SHARE,
-        "Human mode: share of a planned elbow flexion spent accelerating (an extension mirrors it)",
+        "Human mode: share of a planned elbow flexion spent accelerating",
         |p| p.human_flexion_acceleration_share,
         |p, v| p.human_flexion_acceleration_share = v,
+    );
+    t.parameter(
+        "human.extension_acceleration_share",
+        "1",
+        ranges::HUMAN_ACCELERATION_SHARE,
+        "Human mode: share of a planned elbow extension spent accelerating",
+        |p| p.human_extension_acceleration_share,
+        |p, v| p.human_extension_acceleration_share = v,
     );
     t.parameter(
         "human.pid.elbow.kp",

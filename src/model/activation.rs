@@ -40,24 +40,31 @@ pub fn delay_rates(
 }
 
 /// The excitation that makes the active state `a` change at `rate` (1/s):
-/// the inverse of [`activation_rate`], the positive root of
-/// (u − a)(u/τ_act + (1 − u)/τ_deact) = rate, clamped to [0, 1].
+/// the inverse of [`activation_rate`], which rises monotonically in u on
+/// [0, 1]; rates beyond what u = 0 or u = 1 give saturate there.
 pub fn excitation_for(
     active_state: f64,
     rate: f64,
     activation_time_constant: f64,
     deactivation_time_constant: f64,
 ) -> f64 {
-    let alpha = 1.0 / activation_time_constant - 1.0 / deactivation_time_constant;
-    let beta = 1.0 / deactivation_time_constant;
+    let (tau_act, tau_deact) = (activation_time_constant, deactivation_time_constant);
     let a = active_state;
+    if rate <= activation_rate(0.0, a, tau_act, tau_deact) {
+        return 0.0;
+    }
+    if rate >= activation_rate(1.0, a, tau_act, tau_deact) {
+        return 1.0;
+    }
+    // (u − a)(α·u + β) = rate with α = 1/τ_act − 1/τ_deact, β = 1/τ_deact:
+    // the root in (0, 1).
+    let alpha = 1.0 / tau_act - 1.0 / tau_deact;
+    let beta = 1.0 / tau_deact;
     let linear = beta - alpha * a;
     let constant = -(beta * a + rate);
-    let u = if alpha.abs() < 1e-12 {
-        -constant / linear
-    } else {
-        let discriminant = (linear * linear - 4.0 * alpha * constant).max(0.0);
-        (-linear + discriminant.sqrt()) / (2.0 * alpha)
-    };
-    u.clamp(0.0, 1.0)
+    if alpha.abs() < 1e-12 {
+        return (-constant / linear).clamp(0.0, 1.0);
+    }
+    let discriminant = (linear * linear - 4.0 * alpha * constant).max(0.0);
+    ((-linear + discriminant.sqrt()) / (2.0 * alpha)).clamp(0.0, 1.0)
 }

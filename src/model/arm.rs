@@ -186,22 +186,24 @@ impl Arm {
     }
 
     /// Human mode: a changed (range-clamped) target starts a new plan from
-    /// where the current plan stands now.
+    /// where the current plan stands. The planned motion starts one reaction
+    /// lead later (neural delay, and the activation time with activation
+    /// dynamics): the command issued now is felt at the muscle only then.
     fn replan(&mut self) {
         let (elbow_target, forearm_target) = self.clamped_targets();
+        let start = self.time + self.parameters.reaction_lead();
         let [elbow_plan, forearm_plan] = &mut self.plans;
         if elbow_plan.target != elbow_target {
-            let flexing = elbow_target > elbow_plan.at(self.time).angle;
-            let flexion_share = self.parameters.human_flexion_acceleration_share;
+            let flexing = elbow_target > elbow_plan.at(start).angle;
             let share = if flexing {
-                flexion_share
+                self.parameters.human_flexion_acceleration_share
             } else {
-                1.0 - flexion_share
+                self.parameters.human_extension_acceleration_share
             };
-            *elbow_plan = elbow_plan.replanned(elbow_target, self.time, share);
+            *elbow_plan = elbow_plan.replanned(elbow_target, start, share);
         }
         if forearm_plan.target != forearm_target {
-            *forearm_plan = forearm_plan.replanned(forearm_target, self.time, 0.5);
+            *forearm_plan = forearm_plan.replanned(forearm_target, start, 0.5);
         }
     }
 

@@ -48,12 +48,14 @@ pub struct Parameters {
     pub controller_mode: ControllerMode,
     /// `human.movement_time` (s): planned duration of a movement in human mode.
     pub human_movement_time: f64,
-    /// `human.flexion_acceleration_share` (1): share of a planned elbow
-    /// flexion spent accelerating (an extension mirrors it), so that the
-    /// stronger flexors take the short intense phases — accelerating a
-    /// flexion, braking an extension — and the weaker extensors, helped by
-    /// gravity, the long gentle ones.
+    /// `human.flexion_acceleration_share`, `human.extension_acceleration_share`
+    /// (1): share of a planned elbow flexion (extension) spent accelerating.
+    /// Below 0.5 for flexion and above for extension, the stronger flexors
+    /// take the short intense phases — accelerating a flexion, braking an
+    /// extension — and the weaker extensors, helped by gravity, the long
+    /// gentle ones.
     pub human_flexion_acceleration_share: f64,
+    pub human_extension_acceleration_share: f64,
     /// `human.pid.elbow.*`, `human.pid.forearm.*`: feedback gains of human mode.
     pub human_pid_elbow: PidGains,
     pub human_pid_forearm: PidGains,
@@ -98,17 +100,23 @@ impl Default for Parameters {
             },
             pid_derivative_filter_time: 0.01,
             controller_mode: ControllerMode::Paper,
-            human_movement_time: 0.3,
-            human_flexion_acceleration_share: 0.5,
+            // Human mode, chosen on the fast flexion-and-back (see the
+            // validation report): the fastest plan whose feedforward keeps the
+            // triceps command at the volunteers' EMG level, and reflex-like
+            // proportional-derivative feedback (no integral: the internal
+            // model carries gravity) weak enough not to fight the plan.
+            human_movement_time: 0.36,
+            human_flexion_acceleration_share: 0.12,
+            human_extension_acceleration_share: 0.5,
             human_pid_elbow: PidGains {
-                kp: 3.0,
-                ki: 10.0,
-                kd: 0.2,
+                kp: 0.25,
+                ki: 0.0,
+                kd: 0.03,
             },
             human_pid_forearm: PidGains {
-                kp: 3.0,
-                ki: 10.0,
-                kd: 0.1,
+                kp: 0.5,
+                ki: 2.0,
+                kd: 0.05,
             },
             hand_payload_mass: 0.0,
             shoulder_flexion: 0.0,
@@ -168,6 +176,17 @@ impl Parameters {
             ControllerMode::Paper => (self.pid_elbow, self.pid_forearm),
             ControllerMode::Human => (self.human_pid_elbow, self.human_pid_forearm),
         }
+    }
+
+    /// The time from a command to the muscle's response (s): the neural
+    /// delay, plus the activation time constant with activation dynamics.
+    pub fn reaction_lead(&self) -> f64 {
+        let activation = if self.activation_dynamics_enabled {
+            self.activation_time_constant
+        } else {
+            0.0
+        };
+        self.neural_delay + activation
     }
 
     /// Checks every parameter; the error names the first invalid one by its
