@@ -1,34 +1,19 @@
 """Tunes the PID gains on the fast-step scenarios, as the paper did by hand:
-1) movements as fast as possible, 2) minimal oscillation.
-
-Objective (lower is better), over the fast-step scenarios of one DOF:
-
-    J = Σ movement time  +  W · Σ (overshoot + residual oscillation
-                                   + steady-state error)
-        + P · (number of movements not completed or short of the range)
-        + R · (distance of the flexion-and-back movement time outside the
-               experiment's 0.5–0.7 s)
-
-with the metrics of validation.metrics, W = 5 s/rad, P = 10 s and R = 20.
-Without the last term (--unconstrained) "as fast as possible" drives the
-elbow gains up until the flexion and back takes ≈0.25 s: with the paper's
-direct setting of the active state the model's muscles move the forearm far
-faster than the volunteers did, so the experiment's range is a constraint of
-the tuning (the paper's hand tuning ended at ≈0.6 s). For the
-elbow the movements are the flexion and back of scenario 1 (overshoot there:
-the excursion below the initial angle after the return) and the three steps
-of scenario 2; for the forearm, the three pronation/supination steps of
-scenario 4b plus W · the pronation deviation during the fast flexion of
-scenario 4a.
+1) movements as fast as possible, 2) minimal oscillation. The objective J is
+defined in validation/objective.py (movement times + 5 s/rad x oscillation
+terms, with the experiment's 0.5-0.7 s as a constraint on the fast flexion).
 
 The search is a deterministic compass (pattern) search over log(kp, ki, kd)
-from the model's current default gains: try each gain ×/÷ a factor (2 at
-first), move to the best improvement, halve the log step when none improves,
-stop when the factor is below 1.02 or after --max-evaluations. There is no
-randomness, so runs are reproducible. Prints every accepted point and the
-best gains, and writes results/tuning.json.
+from the model's current default gains (the elbow first, then the forearm
+with the elbow's result fixed): try each gain x/÷ a factor (2 at first), move
+to the best improvement (by at least 1 ms of J), halve the log step when none
+improves, stop when the factor is below 1.02 or after --max-evaluations.
+There is no randomness, so runs are reproducible. Prints every accepted point
+and the best gains, and writes (merges into) results/tuning.json, whose
+"recommended_defaults" are the gains to make the model's defaults.
 
     .venv/bin/python tools/tune_pid.py [--dof elbow|forearm|both] [--mode paper|human]
+                                       [--unconstrained] [--fmu PATH]
 """
 
 import argparse
@@ -43,100 +28,11 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from validation import metrics as m  # noqa: E402
 from validation import runner  # noqa: E402
+from validation.objective import (EXPERIMENT_RANGE, GAINS, PENALTY, RANGE_WEIGHT,  # noqa: E402
+                                  W_OSCILLATION, Objective)
 
-W_OSCILLATION = 5.0   # s/rad
-PENALTY = 10.0        # s per failed movement
-RANGE_WEIGHT = 20.0   # s per s outside the experiment's movement time range
-EXPERIMENT_RANGE = (0.5, 0.7)  # s, fast flexion and back (validation.md)
 MIN_IMPROVEMENT = 1e-3  # s: smaller changes of J are not accepted
-GAINS = ("kp", "ki", "kd")
-
-
-def _scenario(name):
-    for s in runner.load_scenarios():
-        if s.name == name:
-            return s
-    raise SystemExit(f"scenario {name} not found in {runner.SCENARIO_DIR}")
-
-
-class Objective:
-    def __init__(self, fmu, dof, mode, constrained=True):
-        self.fmu, self.dof, self.mode = fmu, dof, mode
-        self.constrained = constrained
-        modes = runner.load_modes()
-        items = fmu.mode_items()
-        if mode not in items:
-            raise SystemExit(f"the FMU's controller.mode has no item {mode!r} (has {list(items)})")
-        self.base = {k: v for k, v in {**modes[mode]["parameters"],
-                                       "controller.mode": items[mode]}.items() if fmu.has(k)}
-        self.prefix = "pid" if mode == "paper" else "human.pid"
-        self.names = [f"{self.prefix}.{dof}.{g}" for g in GAINS]
-        for n in self.names:
-            if not fmu.has(n):
-                raise SystemExit(f"the FMU has no parameter {n}")
-        if dof == "elbow":
-            self.scenarios = [_scenario("fast_flexion"), _scenario("two_positions")]
-        else:
-            self.scenarios = [_scenario("elbow_hold_during_pronation"),
-                              _scenario("pronation_hold_during_flexion")]
-        self.evaluations = 0
-
-    def defaults(self):
-        return [float(self.fmu.variables[n].start) for n in self.names]
-
-    def terms(self, gains):
-        """The objective's terms at these gains (dict)."""
-        self.evaluations += 1
-        p = {**self.base, **dict(zip(self.names, gains))}
-        movement, oscillation, failures, detail = 0.0, 0.0, 0, {}
-        outside = 0.0
-        for s in self.scenarios:
-            r = self.fmu.simulate(s, p)
-            t = r["time"]
-            if not m.all_finite(r):
-                return {"J": math.inf, "failures": 1}
-            for spec in s.analysis:
-                if spec["kind"] == "flexion_and_back":
-                    angle = r["elbow.angle"]
-                    fb = m.flexion_and_back(t, angle, spec["initial"], spec["t0"])
-                    back = m.overshoot(t, angle, 1.8, spec["initial"], fb["end"] or spec["t0"])
-                    res = m.residual_oscillation(t, angle, s.stop_time)
-                    detail["flexion_and_back"] = {**fb, "undershoot": back,
-                                                  "residual_oscillation": res}
-                    if fb["movement_time"] is None or fb["peak_angle_change"] < 1.55:
-                        failures += 1
-                    else:
-                        movement += fb["movement_time"]
-                        lo, hi = EXPERIMENT_RANGE
-                        outside += max(0.0, lo - fb["movement_time"], fb["movement_time"] - hi)
-                    oscillation += back + res
-                elif spec["kind"] == "steps" and spec["dof"] == self.dof:
-                    angle = r[f"{self.dof}.angle"]
-                    for k, st in enumerate(spec["steps"]):
-                        res = m.step(t, angle, st["initial"], st["target"], st["t0"], st["t1"])
-                        res["residual_oscillation"] = m.residual_oscillation(t, angle, st["t1"])
-                        detail[f"step_{k + 1}"] = res
-                        if res["movement_time"] is None:
-                            failures += 1
-                        else:
-                            movement += res["movement_time"]
-                        oscillation += (res["overshoot"] + res["residual_oscillation"]
-                                        + res["steady_state_error"])
-                elif spec["kind"] == "hold" and spec["dof"] == self.dof:
-                    dev = m.max_abs_deviation(t, r[f"{self.dof}.angle"], r[f"{self.dof}.target"],
-                                              spec["t0"], spec["t1"])
-                    detail["hold_during_flexion"] = dev
-                    oscillation += dev
-        J = movement + W_OSCILLATION * oscillation + PENALTY * failures
-        if self.constrained:
-            J += RANGE_WEIGHT * outside
-        return {"J": J, "movement_time": movement, "oscillation": oscillation,
-                "failures": failures, "outside_experiment_range": outside, "detail": detail}
-
-    def __call__(self, gains):
-        return self.terms(gains)["J"]
 
 
 def compass_search(f, x0, factor=2.0, min_factor=1.02, max_evaluations=200, log=print):
@@ -169,10 +65,11 @@ def fmt(gains):
     return "  ".join(f"{g}={v:.4g}" for g, v in zip(GAINS, gains))
 
 
-def tune(fmu, dof, mode, max_evaluations, constrained=True):
-    objective = Objective(fmu, dof, mode, constrained)
+def tune(fmu, dof, mode, max_evaluations, constrained=True, fixed=None):
+    objective = Objective(fmu, dof, mode, constrained, fixed)
     x0 = objective.defaults()
-    print(f"tuning {objective.prefix}.{dof}.{{kp,ki,kd}} in mode {mode}")
+    print(f"tuning {objective.prefix}.{dof}.{{kp,ki,kd}} in mode {mode}"
+          + (f" with {fixed}" if fixed else ""))
     start_terms = objective.terms(x0)
     t = clock.time()
     best, fbest, history, evaluations = compass_search(objective, x0,
@@ -182,6 +79,7 @@ def tune(fmu, dof, mode, max_evaluations, constrained=True):
           f"{clock.time() - t:.0f} s)")
     return {
         "dof": dof, "mode": mode, "constrained": constrained, "parameters": objective.names,
+        "fixed": objective.fixed,
         "defaults": dict(zip(objective.names, x0)), "defaults_objective": start_terms,
         "best": dict(zip(objective.names, [float(v) for v in best])),
         "best_rounded": dict(zip(objective.names, [float(f"{v:.3g}") for v in best])),
@@ -202,8 +100,12 @@ def main():
     args = parser.parse_args()
     dofs = ["elbow", "forearm"] if args.dof == "both" else [args.dof]
     with runner.Fmu(args.fmu) as fmu:
-        results = [tune(fmu, dof, args.mode, args.max_evaluations, not args.unconstrained)
-                   for dof in dofs]
+        # Sequentially: the forearm is tuned with the elbow's tuned gains fixed.
+        results, fixed = [], {}
+        for dof in dofs:
+            r = tune(fmu, dof, args.mode, args.max_evaluations, not args.unconstrained, fixed)
+            results.append(r)
+            fixed = {**fixed, **r["best_rounded"]}
     document = {}
     if args.output.is_file():
         try:
@@ -217,10 +119,16 @@ def main():
                              "%g-%g s; constrained runs only)" %
                              (W_OSCILLATION, PENALTY, RANGE_WEIGHT, *EXPERIMENT_RANGE))
     document["method"] = ("deterministic compass search in log(kp, ki, kd) from the "
-                          "defaults; factor 2 halved in log space down to 1.02")
+                          "defaults, elbow first, then forearm with the elbow's result fixed; "
+                          "factor 2, halved in log space down to 1.02; moves must lower J by "
+                          "%g s" % MIN_IMPROVEMENT)
     for r in results:
         key = f"{r['mode']}.{r['dof']}" + ("" if r["constrained"] else ".unconstrained")
         document["runs"][key] = r
+    if not args.unconstrained:
+        # The gains to make the model's defaults (rounded to 3 significant digits).
+        document.setdefault("recommended_defaults", {}).setdefault(args.mode, {}).update(
+            {k: v for r in results for k, v in r["best_rounded"].items()})
     args.output.parent.mkdir(parents=True, exist_ok=True)
     args.output.write_text(json.dumps(document, indent=2, default=float) + "\n")
     print(f"wrote {args.output}")

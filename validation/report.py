@@ -11,13 +11,14 @@ each metric, the model's value, the paper's simulation, the experiment.
 import argparse
 import csv
 import json
+import math
 import sys
 from pathlib import Path
 
 import numpy as np
 
 from . import analysis, runner
-from . import metrics as m
+from .objective import Objective
 
 ROOT = runner.ROOT
 
@@ -97,12 +98,35 @@ def status(row):
     return {True: "✅", False: "❌", None: ""}[row.ok]
 
 
-def tuning_section(path):
-    lines = ["## Controller tuning", ""]
+def tuning_section(path, fmu, overrides):
+    lines = ["## Controller tuning", "",
+             "Objective J of `validation/objective.py` (the paper's criteria: as fast as "
+             "possible, minimal oscillation; the experiment's 0.5–0.7 s as a constraint) at "
+             "this FMU's default gains" + (" with the overrides above" if overrides else "")
+             + ":", ""]
+    rows = []
+    for mode in fmu.mode_items():
+        for dof in ("elbow", "forearm"):
+            try:
+                obj = Objective(fmu, dof, mode, fixed=overrides)
+            except (LookupError, KeyError):
+                continue
+            gains = [overrides.get(n, g) for n, g in zip(obj.names, obj.defaults())]
+            terms = obj.terms(gains)
+            rows.append([mode, dof, ", ".join(f"{n.split('.')[-1]} = {g:.4g}"
+                                             for n, g in zip(obj.names, gains)),
+                         f"{terms['J']:.4f}", f"{terms['movement_time']:.3f}",
+                         f"{terms['oscillation']:.4f}", terms["failures"],
+                         f"{terms['outside_experiment_range']:.3f}"])
+    lines.append(md_table(["mode", "DOF", "gains", "J", "Σ movement time (s)",
+                           "Σ oscillation terms (rad)", "failed movements",
+                           "outside 0.52–0.68 s (s)"], rows))
+    lines.append("")
     if not path.is_file():
         return lines + [f"No tuning results ({path} missing): run "
                         "`.venv/bin/python tools/tune_pid.py`.", ""]
     doc = json.loads(path.read_text())
+    lines += ["Results of `tools/tune_pid.py` (from `results/tuning.json`):", ""]
     lines += [f"Tool: `tools/tune_pid.py` — {doc.get('method', '')}.", "",
               f"Objective: {doc.get('objective', '')}.", ""]
     rows = []
@@ -113,9 +137,20 @@ def tuning_section(path):
                      ", ".join(f"{k.split('.')[-1]} = {v}" for k, v in r["best_rounded"].items()),
                      f"{b['J']:.4f}", f"{b['movement_time']:.3f}", f"{b['oscillation']:.4f}",
                      r["evaluations"]])
-    lines.append(md_table(["run", "model defaults", "J at defaults", "best gains", "best J",
-                           "Σ movement time (s)", "Σ oscillation terms (rad)", "evaluations"],
-                          rows))
+    lines.append(md_table(["run", "defaults when tuned", "J at those defaults", "best gains",
+                           "best J", "Σ movement time (s)", "Σ oscillation terms (rad)",
+                           "evaluations"], rows))
+    lines.append("")
+    for mode, gains in doc.get("recommended_defaults", {}).items():
+        current = {k: float(fmu.variables[k].start) for k in gains if fmu.has(k)}
+        same = all(abs(current.get(k, math.nan) - v) <= 1e-9 * max(1.0, abs(v))
+                   for k, v in gains.items())
+        lines.append(f"- Recommended defaults ({mode}): "
+                     + ", ".join(f"`{k}` = {v}" for k, v in gains.items())
+                     + (" — **these are the FMU's defaults.**" if same else
+                        " — **not yet the FMU's defaults** (they are "
+                        + ", ".join(f"{k.split('.', 1)[1]} = {v:.4g}" for k, v in current.items())
+                        + ")."))
     lines.append("")
     return lines
 
@@ -147,7 +182,15 @@ def main(argv=None):
     parser.add_argument("--fmu", default=runner.DEFAULT_FMU, type=Path)
     parser.add_argument("--output-dir", default=ROOT / "results" / "report", type=Path)
     parser.add_argument("--tuning", default=ROOT / "results" / "tuning.json", type=Path)
+    parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                        help="override a parameter in every run (e.g. candidate gains)")
     args = parser.parse_args(argv)
+    overrides = {}
+    for item in args.set:
+        name, value = item.split("=", 1)
+        overrides[name] = {"true": True, "false": False}.get(value.lower(), None)
+        if overrides[name] is None:
+            overrides[name] = float(value)
     if not args.fmu.is_file():
         raise SystemExit(f"{args.fmu} not found: run `bash scripts/package.sh` first")
     out = args.output_dir
@@ -155,8 +198,10 @@ def main(argv=None):
     modes_config = runner.load_modes()
     all_rows, sections, skipped_modes = [], [], set()
     with runner.Fmu(args.fmu) as fmu:
+        tuning = tuning_section(args.tuning, fmu, overrides)
         for scenario in runner.load_scenarios():
-            runs, skipped = runner.runs_of(fmu, scenario, modes_config)
+            runs, skipped = runner.runs_of(fmu, scenario, modes_config,
+                                           extra_parameters=overrides)
             skipped_modes.update(skipped)
             sec = [f"## {scenario.title}", "", scenario.description.strip(), "",
                    f"File: `scenarios/{scenario.path.name}`; stop time {scenario.stop_time} s, "
@@ -194,7 +239,7 @@ def main(argv=None):
         head.append("")
     if skipped_modes:
         head += [f"Modes not offered by this FMU (skipped): {', '.join(sorted(skipped_modes))}.", ""]
-    text = head + tuning_section(args.tuning) + human_section(
+    text = head + tuning + human_section(
         all_rows, modes_config, "human" in skipped_modes) + sections
     (out / "report.md").write_text("\n".join(text) + "\n")
 
