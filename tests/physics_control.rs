@@ -202,20 +202,21 @@ fn activation_dynamics_lag_the_excitation() {
     let mut arm = arm(p);
     arm.set_inputs(Inputs::holding(1.8, 0.0)).unwrap();
     arm.advance(0.005).unwrap();
-    let bic = MuscleId::BIClong.index();
+    // BRA: a pure flexor, untouched by the pronation controller.
+    let flexor = MuscleId::BRA.index();
     let early = *arm.outputs();
     assert!(
-        early.excitation[bic] > 0.5,
+        early.excitation[flexor] > 0.5,
         "the command is immediate: {}",
-        early.excitation[bic]
+        early.excitation[flexor]
     );
     assert!(
-        early.activation[bic] < 0.05,
+        early.activation[flexor] < 0.05,
         "the active state lags: {}",
-        early.activation[bic]
+        early.activation[flexor]
     );
     run(&mut arm, 0.1, 1e-3, |_| {});
-    assert!(arm.outputs().activation[bic] > 0.3);
+    assert!(arm.outputs().activation[flexor] > 0.3);
 }
 
 #[test]

@@ -94,9 +94,9 @@ impl Default for Parameters {
                 kd: 0.8,
             },
             pid_forearm: PidGains {
-                kp: 5.0,
+                kp: 20.0,
                 ki: 20.0,
-                kd: 0.2,
+                kd: 0.8,
             },
             pid_derivative_filter_time: 0.01,
             controller_mode: ControllerMode::Paper,
