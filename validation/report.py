@@ -165,14 +165,24 @@ def human_section(all_rows, modes_config, skipped_human):
              "time 0.5–0.7 s, peak biceps 0.76–1.03, peak triceps ≤ 0.15 for the same step.", ""]
     if skipped_human:
         return lines + ["**Not run:** the FMU's `controller.mode` has no item `human` yet.", ""]
-    wanted = {"movement_time", "peak_angle_change", "peak_biceps", "peak_excitation_biceps",
-              "peak_triceps", "peak_excitation_triceps", "saturated_biceps", "saturated_triceps"}
+    wanted = [("movement_time", "s", "0.5–0.7"), ("peak_angle_change", "rad", "≥ 1.55"),
+              ("peak_excitation_biceps", "1", "0.76–1.03"), ("peak_biceps", "1", ""),
+              ("saturated_biceps", "s", ""), ("peak_excitation_triceps", "1", "≤ 0.15"),
+              ("peak_triceps", "1", ""), ("saturated_triceps", "s", "")]
+    found = {(row.mode, row.metric): row for row in all_rows if row.scenario == "fast_flexion"}
     rows = []
-    for mode in ("paper", "human"):
-        for row in all_rows:
-            if row.scenario == "fast_flexion" and row.mode == mode and row.metric in wanted:
-                rows.append([mode, row.metric, row.formatted(), row.experiment])
-    lines.append(md_table(["mode", "metric", "model", "experiment"], rows))
+    for metric, unit, target in wanted:
+        paper, human = found.get(("paper", metric)), found.get(("human", metric))
+        ref = paper or human
+        rows.append([metric, unit, paper.formatted() if paper else "",
+                     human.formatted() if human else "", ref.paper if ref else "",
+                     ref.experiment if ref else "", target])
+    lines.append(md_table(["fast flexion and back", "unit", "model, paper mode",
+                           "model, human mode", "paper (simulation)", "experiment",
+                           "target (human mode)"], rows))
+    lines += ["", "Peak excitation = the controller's command (the EMG analogue); peak "
+              "activation = the active state after neural delay and activation dynamics; "
+              "saturated = time at or above 0.99 (activation).", ""]
     lines.append("")
     return lines
 
