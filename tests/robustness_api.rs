@@ -1117,3 +1117,125 @@ fn errors_in_one_instance_leave_the_others_unaffected() {
     assert_eq!(bits(&trace), bits(&expected));
     assert!(bystander.log.entries().iter().all(|e| e.status == fmi2OK));
 }
+
+// ------------------------------------------- fuzzing findings (regressions)
+
+/// Runs `f` on another thread; fails instead of hanging if it takes longer
+/// than `seconds`.
+fn within<T: Send + 'static>(seconds: u64, f: impl FnOnce() -> T + Send + 'static) -> T {
+    let (send, receive) = std::sync::mpsc::channel();
+    std::thread::spawn(move || send.send(f()).unwrap());
+    receive
+        .recv_timeout(std::time::Duration::from_secs(seconds))
+        .expect("the FMU did not return: a hang")
+}
+
+/// Found by the deserialize fuzz target: a blob whose time (3.6e132 s) was
+/// far ahead of its grid anchor was accepted, and the next fmi2DoStep
+/// never returned. Such times are now rejected with the blob.
+#[test]
+fn regression_blob_with_time_far_from_its_grid_anchor() {
+    let good = good_blob();
+    let decoded = fmu_state::deserialize(good).unwrap();
+    let edit = |f: fn(&mut fmu_state::FmuState)| {
+        let mut state = decoded.clone();
+        f(&mut state);
+        fmu_state::serialize(&state).unwrap()
+    };
+    for (blob, what) in [
+        (
+            edit(|s| s.arm.as_mut().unwrap().time = 3.634_193_621_478_034_5e132),
+            "inconsistent",
+        ),
+        (
+            edit(|s| s.arm.as_mut().unwrap().time += 1.0),
+            "inconsistent",
+        ),
+        (
+            edit(|s| {
+                let a = s.arm.as_mut().unwrap();
+                a.anchor_time = a.time + 1e-3;
+            }),
+            "inconsistent",
+        ),
+        (
+            edit(|s| s.arm.as_mut().unwrap().anchor_time = -1.0),
+            "inconsistent",
+        ),
+        (
+            edit(|s| {
+                let a = s.arm.as_mut().unwrap();
+                (a.time, a.anchor_time) = (10.0, 10.0);
+            }),
+            "past stopTime",
+        ),
+        (
+            edit(|s| {
+                s.experiment.stop_time = None;
+                let a = s.arm.as_mut().unwrap();
+                (a.time, a.anchor_time) = (1e9, 1e9);
+            }),
+            "beyond",
+        ),
+    ] {
+        assert!(rejected(&blob), "{what}");
+        let fmu = Fmu::new();
+        let mut state: fmi2FMUstate = ptr::null_mut();
+        unsafe { fmi2DeSerializeFMUstate(fmu.c, blob.as_ptr().cast(), blob.len(), &mut state) };
+        assert!(
+            fmu.error_logged(&["fmi2DeSerializeFMUstate", what]),
+            "{:?}",
+            fmu.log.entries()
+        );
+    }
+}
+
+/// Found while reducing the case above: with startTime 1e7 s the time grid
+/// of the default solver step is not resolved in double precision and
+/// fmi2DoStep never returned. Such start and stop times are now rejected
+/// when entering initialization mode; times within the limit still run.
+#[test]
+fn regression_start_times_beyond_the_resolvable_range() {
+    for start in [1e7, 1e9, -1e9, 1e300] {
+        within(20, move || {
+            let fmu = Fmu::new();
+            unsafe {
+                assert_eq!(fmi2SetupExperiment(fmu.c, 0, 0.0, start, 0, 0.0), fmi2OK);
+                assert_eq!(fmi2EnterInitializationMode(fmu.c), fmi2Error);
+            }
+            assert!(fmu.error_logged(&["fmi2EnterInitializationMode", "startTime", "beyond"]));
+        });
+    }
+    within(20, || {
+        let fmu = Fmu::new();
+        unsafe {
+            assert_eq!(fmi2SetupExperiment(fmu.c, 0, 0.0, 0.0, 1, 1e12), fmi2OK);
+            assert_eq!(fmi2EnterInitializationMode(fmu.c), fmi2Error);
+        }
+        assert!(fmu.error_logged(&["stopTime", "beyond"]));
+    });
+    // Just inside the limit, for the default and for the smallest solver
+    // step: steps finish.
+    for step in [None, Some(1e-6)] {
+        within(60, move || {
+            let fmu = Fmu::new();
+            let dt = step.unwrap_or(activearm::model::Parameters::default().solver_step_size);
+            if let Some(step) = step {
+                assert_eq!(fmu.set_real("solver.step_size", step), fmi2OK);
+            }
+            let start = 0.99 * activearm::fmi::instance::max_time(dt);
+            unsafe {
+                assert_eq!(fmi2SetupExperiment(fmu.c, 0, 0.0, start, 0, 0.0), fmi2OK);
+                assert_eq!(fmi2EnterInitializationMode(fmu.c), fmi2OK);
+                assert_eq!(fmi2ExitInitializationMode(fmu.c), fmi2OK);
+            }
+            let h = 3.3 * dt;
+            let mut t = start;
+            for _ in 0..20 {
+                assert_eq!(fmu.do_step(t, h), fmi2OK, "{:?}", fmu.log.entries());
+                t += h;
+            }
+            assert!(fmu.get_real("elbow.angle").is_finite());
+        });
+    }
+}

@@ -73,12 +73,38 @@ impl FmuState {
                     && snapshot.inputs == self.inputs
                     && snapshot.start_time == self.experiment.start_time =>
             {
+                check_times(snapshot, self.experiment.stop_time)?;
                 let arm = Arm::from_snapshot(snapshot.clone()).map_err(|e| e.to_string())?;
                 Ok(Some(arm))
             }
             _ => Err("the FMU state is inconsistent".to_string()),
         }
     }
+}
+
+/// The snapshot's times are those of a run: start <= anchor <= time, the
+/// anchor (the last grid point) less than one solver step behind, within
+/// the stop time and the range the time grid resolves. A blob with time
+/// 1e132 s and the anchor at 0.005 s made fmi2DoStep loop for ever (found by
+/// fuzzing).
+fn check_times(snapshot: &ArmSnapshot, stop_time: Option<f64>) -> Result<(), String> {
+    let step = snapshot.parameters.solver_step_size;
+    let (start, anchor, time) = (snapshot.start_time, snapshot.anchor_time, snapshot.time);
+    let tolerance = 1.0e-6 * step;
+    if !(start <= anchor + tolerance && anchor <= time && time - anchor <= step + tolerance) {
+        return Err(format!(
+            "the FMU state's times are inconsistent (start {start} s, grid anchor {anchor} s, \
+             time {time} s, solver step {step} s)"
+        ));
+    }
+    if let Some(stop) = stop_time {
+        if time > stop + 1.0e-9 * stop.abs().max(1.0) {
+            return Err(format!(
+                "the FMU state's time {time} s is past stopTime {stop} s"
+            ));
+        }
+    }
+    super::instance::check_time_range("the FMU state's time", time, step)
 }
 
 fn payload_options() -> impl Options {

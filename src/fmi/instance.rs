@@ -20,6 +20,28 @@ fn time_tolerance(t: f64) -> f64 {
     TIME_TOLERANCE * t.abs().max(1.0)
 }
 
+/// The largest |time| (s) at which the model's fixed time grid of `step`
+/// is resolved in double precision: the grid arithmetic of
+/// `model::integrator::next_step_end` has a tolerance of 1e-6 `step`, which
+/// must stay well above the rounding error of the time (a few ulp). Beyond
+/// it fmi2DoStep would never finish (found by fuzzing: startTime 1e7 s).
+pub fn max_time(step: f64) -> f64 {
+    1.0e-6 * step / (8.0 * f64::EPSILON)
+}
+
+/// Rejects `time` (named `what`) beyond [`max_time`] for `step`.
+pub fn check_time_range(what: &str, time: f64, step: f64) -> Result<(), String> {
+    let limit = max_time(step);
+    if time.abs() <= limit {
+        Ok(())
+    } else {
+        Err(format!(
+            "{what} {time} s is beyond {limit:.6e} s, the largest time at which the time grid of \
+             solver.step_size {step} s is resolved in double precision"
+        ))
+    }
+}
+
 /// What `fmi2SetupExperiment` recorded (s).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Experiment {
@@ -136,6 +158,11 @@ impl Instance {
     }
 
     fn build_arm(&self) -> Result<Arm, String> {
+        let step = self.parameters.solver_step_size;
+        check_time_range("startTime", self.experiment.start_time, step)?;
+        if let Some(stop) = self.experiment.stop_time {
+            check_time_range("stopTime", stop, step)?;
+        }
         Arm::new(
             self.parameters.clone(),
             self.inputs,
@@ -204,6 +231,11 @@ impl Instance {
                 "communicationStepSize {h} s must be finite, > 0 and <= {MAX_COMMUNICATION_STEP} s"
             ));
         }
+        check_time_range(
+            "the step's end time",
+            now + h,
+            self.parameters.solver_step_size,
+        )?;
         if let Some(stop) = stop_time {
             if now + h > stop + time_tolerance(stop) {
                 return Err(format!(
