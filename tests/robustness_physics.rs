@@ -156,7 +156,10 @@ fn every_muscle_fully_activated_at_once() {
         }
         let angle = fmu.get_real("elbow.angle");
         let p = END_STOP_PENETRATION;
-        assert!((ELBOW_RANGE.0 - p..=ELBOW_RANGE.1 + p).contains(&angle), "{angle}");
+        assert!(
+            (ELBOW_RANGE.0 - p..=ELBOW_RANGE.1 + p).contains(&angle),
+            "{angle}"
+        );
     }
     // And through `run`, which checks every output after every step.
     run(&[], &[("cocontraction", 1.0)], 1.5);
