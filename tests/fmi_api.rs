@@ -313,10 +313,13 @@ fn integer_and_boolean_parameters() {
         assert_eq!(fmi2SetBoolean(fmu.c, &enabled, 1, &fmi2True), fmi2OK);
         assert_eq!(fmi2GetBoolean(fmu.c, &enabled, 1, &mut on), fmi2OK);
         assert_eq!(on, fmi2True);
-        assert_eq!(fmi2SetInteger(fmu.c, &mode, 1, &2), fmi2Error);
-        assert!(fmu.error_logged(&["controller.mode = 2", "ControllerMode"]));
+        assert_eq!(fmi2SetInteger(fmu.c, &mode, 1, &2), fmi2OK, "2 = human");
         assert_eq!(fmi2GetInteger(fmu.c, &mode, 1, &mut value), fmi2OK);
-        assert_eq!(value, 1);
+        assert_eq!(value, 2);
+        assert_eq!(fmi2SetInteger(fmu.c, &mode, 1, &3), fmi2Error);
+        assert!(fmu.error_logged(&["controller.mode = 3", "ControllerMode"]));
+        assert_eq!(fmi2GetInteger(fmu.c, &mode, 1, &mut value), fmi2OK);
+        assert_eq!(value, 2);
         assert_eq!(fmi2GetBoolean(fmu.c, &99, 1, &mut on), fmi2Error);
     }
 }
