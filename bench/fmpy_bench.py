@@ -76,20 +76,21 @@ def run(fmu_path, step):
         return True
 
     try:
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         result = simulate_fmu(unzipped, model_description=md, fmu_instance=fmu, start_time=0.0,
                               stop_time=DURATION, output_interval=step,
                               step_finished=step_finished)
-        wall = time.perf_counter() - start
+        wall, cpu = time.perf_counter() - start, time.process_time() - cpu
     finally:
         fmu.freeInstance()
         shutil.rmtree(unzipped, ignore_errors=True)
-    return wall, len(result) - 1, scenario["returned"]
+    return wall, cpu, len(result) - 1, scenario["returned"]
 
 
 def best(fmu_path, step):
+    """Best wall and best CPU time (s) over the repeats, steps, whether the flexion returned."""
     runs = [run(fmu_path, step) for _ in range(REPEATS)]
-    return min(runs)
+    return min(r[0] for r in runs), min(r[1] for r in runs), runs[0][2], runs[0][3]
 
 
 def main():
@@ -99,15 +100,18 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         trivial = build_trivial_fmu(activearm, Path(tmp) / "trivial")
         for step in (1e-3, 1e-2):
-            arm_wall, arm_steps, returned = best(activearm, step)
-            floor_wall, floor_steps, _ = best(trivial, step)
-            assert arm_steps == floor_steps, (arm_steps, floor_steps)
+            arm_wall, arm_cpu, steps, returned = best(activearm, step)
+            floor_wall, floor_cpu, floor_steps, _ = best(trivial, step)
+            assert steps == floor_steps, (steps, floor_steps)
             assert step > 5e-3 or returned, "ActiveArm did not reach 1.8 rad"
-            arm_cost, floor_cost = arm_wall / arm_steps, floor_wall / floor_steps
-            label = f"communication step {step * 1e3:g} ms:"
-            print(f"  {label:26} ActiveArm {arm_cost * 1e6:7.1f} us per step "
-                  f"({DURATION / arm_wall:6.1f} simulated s per wall s); trivial FMU "
-                  f"{floor_cost * 1e6:7.1f} us per step; ratio {arm_cost / floor_cost:.2f}"
+            print(f"  communication step {step * 1e3:g} ms ({steps} steps):")
+            print(f"    ActiveArm   {arm_wall / steps * 1e6:7.1f} us per step wall "
+                  f"({DURATION / arm_wall:6.1f} simulated s per wall s), "
+                  f"{arm_cpu / steps * 1e6:7.1f} us CPU")
+            print(f"    trivial FMU {floor_wall / steps * 1e6:7.1f} us per step wall, "
+                  f"{floor_cpu / steps * 1e6:7.1f} us CPU")
+            print(f"    ratio ActiveArm / trivial: {arm_wall / floor_wall:.2f} wall, "
+                  f"{arm_cpu / floor_cpu:.2f} CPU"
                   + ("  (target <= 1.5)" if step == 1e-3 else ""))
 
 

@@ -11,10 +11,11 @@
  *    mjcb_control and its states integrated by MuJoCo's RK4: the cost per
  *    step at RK4 and 1 ms, and the step it needs for the same error.
  *
- * Every figure is the best of REPEATS runs (wall clock, CLOCK_MONOTONIC).
+ * Every figure is the best of REPEATS runs, wall clock (CLOCK_MONOTONIC) and
+ * thread CPU time each (the CPU time is the steadier when the machine is shared).
  * Usage: bench LIB GUID MJCF MJCF_FRICTIONLESS VR...  (VRs in the order of
- * VR_NAMES; scripts/bench.sh builds and runs this). With BENCH_PROFILE set,
- * only one simulated second of the FMU at the defaults (for callgrind). */
+ * VR_NAMES; scripts/bench.sh builds and runs this). With BENCH_PROFILE=s set,
+ * only s simulated seconds of the FMU at the defaults (for callgrind, perf). */
 #define _GNU_SOURCE
 #include <dlfcn.h>
 #include <math.h>
@@ -154,6 +155,15 @@ typedef struct {
     double switch_time;
 } Run;
 
+/* Each figure's best (least disturbed) value over the repeats, separately. */
+static void keep_best(Run *best, Run run) {
+    best->wall = fmin(best->wall, run.wall);
+    best->do_step_wall = fmin(best->do_step_wall, run.do_step_wall);
+    best->cpu = fmin(best->cpu, run.cpu);
+    best->steps = run.steps;
+    best->switch_time = run.switch_time;
+}
+
 /* The fast flexion over [0, duration] at communication step h; solver_step
  * 0 keeps the default. With `angles`, records the elbow angle every SAMPLE. */
 static Run run_fmu(double h, double duration, double solver_step, double *angles) {
@@ -179,10 +189,7 @@ static Run run_fmu(double h, double duration, double solver_step, double *angles
 
 static Run best_fmu(double h, double duration, double solver_step) {
     Run best = {INFINITY, INFINITY, INFINITY, 0, NAN};
-    for (int r = 0; r < REPEATS; r++) {
-        Run run = run_fmu(h, duration, solver_step, NULL);
-        if (run.wall < best.wall) best = run;
-    }
+    for (int r = 0; r < REPEATS; r++) keep_best(&best, run_fmu(h, duration, solver_step, NULL));
     return best;
 }
 
@@ -277,10 +284,7 @@ static Run run_mujoco(mjModel *m, mjData *d, double h, double duration, double *
 
 static Run best_mujoco(mjModel *m, mjData *d, double h, double duration) {
     Run best = {INFINITY, INFINITY, INFINITY, 0, NAN};
-    for (int r = 0; r < REPEATS; r++) {
-        Run run = run_mujoco(m, d, h, duration, NULL);
-        if (run.wall < best.wall) best = run;
-    }
+    for (int r = 0; r < REPEATS; r++) keep_best(&best, run_mujoco(m, d, h, duration, NULL));
     return best;
 }
 
@@ -381,13 +385,15 @@ int main(int argc, char **argv) {
         fputc('\n', stderr);
         return 2;
     }
+    setvbuf(stdout, NULL, _IOLBF, 0); /* progress when piped */
     guid = argv[2];
     for (int i = 0; i < N_VR; i++) vr[i] = (fmi2ValueReference)strtoul(argv[5 + i], NULL, 10);
     load_fmu(argv[1]);
     double default_step = get_start(SOLVER_STEP);
     if (getenv("BENCH_PROFILE")) {
-        /* For callgrind/perf: one second of the fast flexion at the default settings. */
-        Run r = run_fmu(1e-3, 1.0, 0, NULL);
+        /* For callgrind/perf: BENCH_PROFILE seconds (at least 1) of the fast
+         * flexion at the default settings. */
+        Run r = run_fmu(1e-3, fmax(1.0, atof(getenv("BENCH_PROFILE"))), 0, NULL);
         printf("profile run: %ld DoSteps, %.3f s wall\n", r.steps, r.wall);
         return 0;
     }
@@ -406,7 +412,7 @@ int main(int argc, char **argv) {
     double *run = malloc(n * sizeof *run), *ref = malloc(n * sizeof *ref);
     printf("\n== Accuracy (elbow angle every %.0f ms over the first %.0f s of the fast flexion, "
            "1 ms communication steps)\n", SAMPLE * 1e3, ACCURACY_TIME);
-    static const double factors[] = {4.0, 2.0, 1.0, 0.5, 0.25};
+    static const double factors[] = {4.0, 2.0, 1.0, 0.5}; /* solver.step_size >= 1 us */
     double fmu_error = NAN;
     for (size_t i = 0; i < sizeof factors / sizeof *factors; i++) {
         double h = default_step * factors[i];
