@@ -163,7 +163,6 @@ def test_two_dof_tracking_follows(simulate, mode):
         assert e <= m.MOVEMENT_TOLERANCE, (dof, e)
 
 
-@HUMAN_PENDING
 def test_human_mode_reaches_emg_levels(simulate, scenarios):
     """Beyond the paper: in human mode the fast flexion and back keeps the
     movement time within 0.5–0.7 s with peak biceps within 0.76–1.03 and peak
