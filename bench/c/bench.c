@@ -360,7 +360,8 @@ static MujocoResult mujoco_section(const char *path, const char *label, double *
     return result;
 }
 
-static void print_ratios(const char *label, MujocoResult mj, Run fmu_rk4_1ms, Run fmu_default) {
+static void print_ratios(const char *label, MujocoResult mj, Run fmu_rk4_1ms, Run fmu_default,
+                         double fmu_error, Run fmu_accurate, double fmu_step_needed) {
     double aa = fmu_rk4_1ms.do_step_wall / fmu_rk4_1ms.steps, aa_cpu = fmu_rk4_1ms.cpu / fmu_rk4_1ms.steps;
     double mj_wall = mj.per_step.wall / mj.per_step.steps, mj_cpu = mj.per_step.cpu / mj.per_step.steps;
     printf("  vs MuJoCo %s:\n", label);
@@ -370,11 +371,18 @@ static void print_ratios(const char *label, MujocoResult mj, Run fmu_rk4_1ms, Ru
     if (isnan(mj.step_needed)) {
         printf("    end to end: MuJoCo did not reach %.0e rad; no ratio\n", TOLERANCE);
     } else {
-        printf("    end to end at <= %.0e rad: ActiveArm default %.0f simulated s/s, MuJoCo at %.4g ms "
-               "%.0f simulated s/s: ratio %.2f wall (%.2f CPU) (target >= 5)\n",
-               TOLERANCE, SPEED_TIME / fmu_default.wall, mj.step_needed * 1e3,
-               SPEED_TIME / mj.end_to_end.wall, mj.end_to_end.wall / fmu_default.wall,
-               mj.end_to_end.cpu / fmu_default.cpu);
+        printf("    end to end, MuJoCo at %.4g ms (error %.2g rad): %.0f simulated s/s (%.0f per CPU s)\n",
+               mj.step_needed * 1e3, mj.error, SPEED_TIME / mj.end_to_end.wall,
+               SPEED_TIME / mj.end_to_end.cpu);
+        printf("      ActiveArm default (error %.2g rad%s): %.0f simulated s/s: ratio %.2f wall "
+               "(%.2f CPU) (target >= 5)\n",
+               fmu_error, fmu_error <= TOLERANCE ? "" : ", misses 1e-5", SPEED_TIME / fmu_default.wall,
+               mj.end_to_end.wall / fmu_default.wall, mj.end_to_end.cpu / fmu_default.cpu);
+        if (fmu_error > TOLERANCE && !isnan(fmu_step_needed))
+            printf("      ActiveArm at solver.step_size %.4g ms (meets 1e-5): %.0f simulated s/s: ratio "
+                   "%.2f wall (%.2f CPU) (target >= 5)\n",
+                   fmu_step_needed * 1e3, SPEED_TIME / fmu_accurate.wall,
+                   mj.end_to_end.wall / fmu_accurate.wall, mj.end_to_end.cpu / fmu_accurate.cpu);
     }
 }
 
@@ -413,13 +421,14 @@ int main(int argc, char **argv) {
     printf("\n== Accuracy (elbow angle every %.0f ms over the first %.0f s of the fast flexion, "
            "1 ms communication steps)\n", SAMPLE * 1e3, ACCURACY_TIME);
     static const double factors[] = {4.0, 2.0, 1.0, 0.5}; /* solver.step_size >= 1 us */
-    double fmu_error = NAN;
+    double fmu_error = NAN, fmu_step_needed = NAN;
     for (size_t i = 0; i < sizeof factors / sizeof *factors; i++) {
         double h = default_step * factors[i];
         Run a = run_fmu(SAMPLE, ACCURACY_TIME, h, run);
         Run b = run_fmu(SAMPLE, ACCURACY_TIME, h / 100, ref);
         double e = max_difference(run, ref, n);
         if (factors[i] == 1.0) fmu_error = e;
+        if (e <= TOLERANCE && isnan(fmu_step_needed)) fmu_step_needed = h;
         printf("  ActiveArm solver.step_size %-9.4g s vs %-9.4g s: max |error| %.3g rad at t = %.3f s "
                "(switch back %.3f/%.3f s)%s\n",
                h, h / 100, e, worst_time, a.switch_time, b.switch_time,
@@ -427,6 +436,14 @@ int main(int argc, char **argv) {
     }
     printf("  ActiveArm default settings: max error %.3g rad (target <= %.0e): %s\n", fmu_error,
            TOLERANCE, fmu_error <= TOLERANCE ? "met" : "NOT met");
+    /* End to end at the accuracy target: the default if it meets it, else the
+     * largest solver.step_size of the sweep that does. */
+    Run fmu_accurate = fmu_1ms;
+    if (fmu_error > TOLERANCE && !isnan(fmu_step_needed)) {
+        fmu_accurate = best_fmu(1e-3, SPEED_TIME, fmu_step_needed);
+        print_fmu("solver.step_size for 1e-5 rad:", fmu_accurate, SPEED_TIME);
+        printf("  (solver.step_size %.6g s, communication step 1 ms)\n", fmu_step_needed);
+    }
 
     pid.kp[0] = get_start(E_KP), pid.ki[0] = get_start(E_KI), pid.kd[0] = get_start(E_KD);
     pid.kp[1] = get_start(F_KP), pid.ki[1] = get_start(F_KI), pid.kd[1] = get_start(F_KD);
@@ -436,8 +453,10 @@ int main(int argc, char **argv) {
     MujocoResult frictionless = mujoco_section(argv[4], "same arm without joint friction", run, ref, n);
 
     printf("\n== Ratios (same machine, same run; wall clock, CPU time in brackets)\n");
-    print_ratios("with joint friction (the equivalent model)", friction, fmu_rk4_1ms, fmu_1ms);
-    print_ratios("without joint friction (cheaper for MuJoCo)", frictionless, fmu_rk4_1ms, fmu_1ms);
+    print_ratios("with joint friction (the equivalent model)", friction, fmu_rk4_1ms, fmu_1ms,
+                 fmu_error, fmu_accurate, fmu_step_needed);
+    print_ratios("without joint friction (cheaper for MuJoCo)", frictionless, fmu_rk4_1ms, fmu_1ms,
+                 fmu_error, fmu_accurate, fmu_step_needed);
     free(run);
     free(ref);
     return 0;
