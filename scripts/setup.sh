@@ -11,6 +11,9 @@ declare -A PROVIDER=(
     [cc]=gcc
     [readelf]=binutils
     [nm]=binutils
+    [c++]=g++
+    [unzip]=unzip
+    [valgrind]=valgrind
 )
 missing=()
 for command in "${!PROVIDER[@]}"; do

@@ -26,3 +26,13 @@ echo "== package"
 bash scripts/package.sh
 echo "== pytest"
 .venv/bin/python -m pytest tests/python -q
+
+# Robustness (issue 5): the 64-instance stress test in release mode, a
+# bounded fuzz run of both targets (longer: bash scripts/fuzz.sh 600), and
+# the FMU under valgrind (all fmpy robustness tests: scripts/valgrind.sh --full).
+echo "== stress (release)"
+cargo test --release -q --test robustness_stress -- --include-ignored
+echo "== fuzz"
+bash scripts/fuzz.sh "${FUZZ_SECONDS:-15}"
+echo "== valgrind"
+bash scripts/valgrind.sh
