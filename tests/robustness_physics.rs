@@ -270,13 +270,9 @@ fn largest_loads_run_or_fail_cleanly() {
     }
 }
 
-/// Known model issue (src/model, not the FMI layer): a large load that
-/// drives the elbow into its flexion stop, or any large pronation moment,
-/// makes the state non-finite within a few steps (fmi2Discard, see
-/// `largest_loads_run_or_fail_cleanly`). The issue asks for a finite state
-/// here; this is the strict check, to un-ignore once the model is fixed.
+/// The largest accepted loads drive the joints deep into their end stops;
+/// the integrator sub-steps there, so the state stays finite.
 #[test]
-#[ignore = "known model issue: end stop / pronation under >= 1 kN or 1 kN.m goes non-finite"]
 fn largest_loads_stay_finite() {
     for load in [
         [("hand.moment.y", -1e3)],

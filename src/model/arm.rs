@@ -21,6 +21,12 @@ use super::state::State;
 /// feedforward's active state (s).
 const FEEDFORWARD_DIFFERENCE_STEP: f64 = 1.0e-3;
 
+/// Largest phase ω·h of the end stops' oscillation in one RK4 step (rad):
+/// well inside RK4's stability limit (2.8) and accurate enough in an impact.
+const MAX_STIFF_PHASE_PER_STEP: f64 = 0.5;
+/// Most sub-steps one internal step is split into.
+const MAX_SUBSTEPS: usize = 4096;
+
 /// The physical constants of one arm, derived from its parameters.
 #[derive(Debug, Clone)]
 pub struct Physics {
@@ -247,12 +253,7 @@ impl Arm {
         let (mut anchor_time, mut anchor_state) = (self.anchor_time, self.anchor_state);
         let state = loop {
             let (next, on_grid) = next_step_end(self.start_time, step, anchor_time, end);
-            let state = rk4_step(
-                |t, s| self.rates(t, s, None),
-                anchor_time,
-                &anchor_state,
-                next - anchor_time,
-            );
+            let state = self.integrate(anchor_time, &anchor_state, next - anchor_time);
             if !state.is_finite() {
                 return Err(StepError::NonFiniteState { time: anchor_time });
             }
@@ -269,6 +270,57 @@ impl Arm {
         self.anchor_state = anchor_state;
         self.refresh_outputs();
         Ok(())
+    }
+
+    /// One internal step of `dt` from (`time`, `state`): one RK4 step, or as
+    /// many equal RK4 sub-steps as the end stops' stiffness needs when a
+    /// joint is driven hard into one (large external loads), so the step
+    /// stays stable. The count depends only on the state and `dt`, so the
+    /// result still does not depend on how a host splits time.
+    fn integrate(&self, time: f64, state: &State, dt: f64) -> State {
+        let substeps = self.stiff_substeps(state, dt);
+        let h = dt / substeps as f64;
+        let mut state = *state;
+        for k in 0..substeps {
+            state = rk4_step(
+                |t, s| self.rates(t, s, None),
+                time + k as f64 * h,
+                &state,
+                h,
+            );
+        }
+        state
+    }
+
+    /// Sub-steps for which ω·h ≤ [`MAX_STIFF_PHASE_PER_STEP`], ω the end stops'
+    /// natural frequency at the deepest angle the step could reach.
+    fn stiff_substeps(&self, state: &State, dt: f64) -> usize {
+        let segments = &self.physics.segments;
+        let frequency = |joint: &PassiveJoint, angle: f64, velocity: f64, inertia: f64| {
+            let stiffness = joint
+                .end_stop_stiffness(angle)
+                .max(joint.end_stop_stiffness(angle + velocity * dt));
+            (stiffness / inertia).sqrt()
+        };
+        let elbow_inertia = segments.elbow_inertia_axisymmetric;
+        let omega = frequency(
+            &self.physics.elbow_joint,
+            state.elbow_angle,
+            state.elbow_velocity,
+            elbow_inertia,
+        )
+        .max(frequency(
+            &self.physics.forearm_joint,
+            state.forearm_angle,
+            state.forearm_velocity,
+            segments.forearm_axial_inertia,
+        ));
+        let needed = (omega * dt / MAX_STIFF_PHASE_PER_STEP).ceil();
+        if needed.is_finite() {
+            (needed as usize).clamp(1, MAX_SUBSTEPS)
+        } else {
+            MAX_SUBSTEPS
+        }
     }
 
     /// Mechanical energy (J): kinetic + gravitational (zero with the forearm

@@ -70,6 +70,17 @@ impl PassiveJoint {
         self.end_stop_moment * (below - above)
     }
 
+    /// Stiffness of the end stops at an angle (N·m/rad): −d(end_stop)/dθ.
+    pub fn end_stop_stiffness(&self, angle: f64) -> f64 {
+        let below = ((self.range.0 - angle) / self.end_stop_decay)
+            .min(50.0)
+            .exp();
+        let above = ((angle - self.range.1) / self.end_stop_decay)
+            .min(50.0)
+            .exp();
+        self.end_stop_moment / self.end_stop_decay * (below + above)
+    }
+
     /// Potential energy stored in the end stops (J), with end_stop = −dV/dθ.
     pub fn end_stop_energy(&self, angle: f64) -> f64 {
         let below = ((self.range.0 - angle) / self.end_stop_decay).exp();
