@@ -8,7 +8,8 @@ from the model's current default gains (the elbow first, then the forearm
 with the elbow's result fixed): try each gain x/÷ a factor (2 at first), move
 to the best improvement (by at least 1 ms of J), halve the log step when none
 improves, stop when the factor is below 1.02 or after --max-evaluations.
-There is no randomness, so runs are reproducible. Prints every accepted point
+A zero default gain starts at 0.01 (log space cannot leave 0). There is no
+randomness, so runs are reproducible. Prints every accepted point
 and the best gains, and writes (merges into) results/tuning.json, whose
 "recommended_defaults" are the gains to make the model's defaults.
 
@@ -33,6 +34,7 @@ from validation.objective import (EXPERIMENT_RANGE, GAINS, PENALTY, RANGE_WEIGHT
                                   W_OSCILLATION, Objective)
 
 MIN_IMPROVEMENT = 1e-3  # s: smaller changes of J are not accepted
+ZERO_START = 0.01       # where a zero default gain starts (log-space search)
 
 
 def compass_search(f, x0, factor=2.0, min_factor=1.02, max_evaluations=200, log=print):
@@ -67,10 +69,12 @@ def fmt(gains):
 
 def tune(fmu, dof, mode, max_evaluations, constrained=True, fixed=None):
     objective = Objective(fmu, dof, mode, constrained, fixed)
-    x0 = objective.defaults()
+    # The search is in log space: a zero default gain starts at ZERO_START.
+    defaults = objective.defaults()
+    x0 = [g if g > 0 else ZERO_START for g in defaults]
     print(f"tuning {objective.prefix}.{dof}.{{kp,ki,kd}} in mode {mode}"
           + (f" with {fixed}" if fixed else ""))
-    start_terms = objective.terms(x0)
+    start_terms = objective.terms(defaults)
     t = clock.time()
     best, fbest, history, evaluations = compass_search(objective, x0,
                                                        max_evaluations=max_evaluations)
@@ -80,7 +84,7 @@ def tune(fmu, dof, mode, max_evaluations, constrained=True, fixed=None):
     return {
         "dof": dof, "mode": mode, "constrained": constrained, "parameters": objective.names,
         "fixed": objective.fixed,
-        "defaults": dict(zip(objective.names, x0)), "defaults_objective": start_terms,
+        "defaults": dict(zip(objective.names, defaults)), "defaults_objective": start_terms,
         "best": dict(zip(objective.names, [float(v) for v in best])),
         "best_rounded": dict(zip(objective.names, [float(f"{v:.3g}") for v in best])),
         "best_objective": best_terms, "evaluations": evaluations,
