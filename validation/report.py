@@ -149,7 +149,7 @@ def tuning_section(path, fmu, overrides):
                      + ", ".join(f"`{k}` = {v}" for k, v in gains.items())
                      + (" — **these are the FMU's defaults.**" if same else
                         " — **not yet the FMU's defaults** (they are "
-                        + ", ".join(f"{k.split('.', 1)[1]} = {v:.4g}" for k, v in current.items())
+                        + ", ".join(f"{k} = {v:.4g}" for k, v in current.items())
                         + ")."))
     lines.append("")
     return lines
