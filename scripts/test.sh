@@ -31,7 +31,7 @@ echo "== pytest"
 # bounded fuzz run of both targets (longer: bash scripts/fuzz.sh 600), and
 # the FMU under valgrind (all fmpy robustness tests: scripts/valgrind.sh --full).
 echo "== stress (release)"
-cargo test --release -q --test robustness_stress -- --include-ignored
+cargo test --release -q --test robustness_stress -- --include-ignored --nocapture
 echo "== fuzz"
 bash scripts/fuzz.sh "${FUZZ_SECONDS:-15}"
 echo "== valgrind"
