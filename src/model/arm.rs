@@ -11,7 +11,7 @@ use super::error::{SetupError, StepError};
 use super::inputs::Inputs;
 use super::integrator::{next_step_end, rk4_step};
 use super::joint::PassiveJoint;
-use super::muscle::{muscle_force, muscles, MuscleProperties, MUSCLE_COUNT};
+use super::muscle::{muscle_force, muscles, MuscleProperties, Pose, MUSCLE_COUNT};
 use super::outputs::Outputs;
 use super::parameters::{ControllerMode, Parameters};
 use super::segments::SegmentInertia;
@@ -482,8 +482,9 @@ impl Arm {
         // Muscles: tension along each path, moments by its moment arms.
         let mut force = [0.0; MUSCLE_COUNT];
         let (mut elbow_muscle_moment, mut forearm_muscle_moment) = (0.0, 0.0);
+        let pose = Pose::new(state.elbow_angle, state.forearm_angle);
         for (m, muscle) in physics.muscles.iter().enumerate() {
-            let path = muscle.path.at(state.elbow_angle, state.forearm_angle);
+            let path = muscle.path.at_pose(&pose);
             let lengthening_velocity = -(path.elbow_moment_arm * state.elbow_velocity
                 + path.forearm_moment_arm * state.forearm_velocity);
             let tension = muscle_force(

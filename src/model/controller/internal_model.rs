@@ -8,7 +8,7 @@ use super::movement_plan::PlannedMotion;
 use super::muscle_roles::MUSCLE_ROLES;
 use crate::model::arm::Physics;
 use crate::model::dynamics::external_moments;
-use crate::model::muscle::{muscle_force, MuscleId, MUSCLE_COUNT};
+use crate::model::muscle::{muscle_force, MuscleId, Pose, MUSCLE_COUNT};
 
 /// The active state (0–1) of each muscle for the planned motion: the elbow's
 /// agonist group shares the needed elbow moment at one common level (as the
@@ -43,8 +43,9 @@ pub fn feedforward(
     // Moments of each muscle's active force at full activation, at the
     // planned pose and speed; the passive forces come for free.
     let mut active_moments = [(0.0, 0.0); MUSCLE_COUNT];
+    let pose = Pose::new(elbow.angle, forearm.angle);
     for (m, muscle) in physics.muscles.iter().enumerate() {
-        let path = muscle.path.at(elbow.angle, forearm.angle);
+        let path = muscle.path.at_pose(&pose);
         let velocity =
             -(path.elbow_moment_arm * elbow.velocity + path.forearm_moment_arm * forearm.velocity);
         let passive = muscle_force(muscle, 0.0, path.length, velocity, strength_scale).tension;

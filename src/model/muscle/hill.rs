@@ -10,6 +10,8 @@ pub const FORCE_LENGTH_SHAPE: f64 = 0.5;
 /// (Thelen 2003, J Biomech Eng 125:70).
 pub const PASSIVE_SHAPE: f64 = 4.0;
 pub const PASSIVE_STRAIN_AT_MAX_FORCE: f64 = 0.6;
+/// e^k_PE − 1, so that f_PE reaches 1 at the strain ε0.
+const PASSIVE_NORMALIZER: f64 = 53.598_150_033_144_236;
 /// Hill's curvature constant of the concentric force-velocity branch,
 /// a/F_max = 0.25 (Hill 1938; MADYMO and Thelen 2003 default).
 pub const HILL_CURVATURE: f64 = 0.25;
@@ -29,8 +31,7 @@ pub fn passive_force_length(normalized_fiber_length: f64) -> f64 {
     if strain <= 0.0 {
         0.0
     } else {
-        ((PASSIVE_SHAPE * strain / PASSIVE_STRAIN_AT_MAX_FORCE).exp() - 1.0)
-            / (PASSIVE_SHAPE.exp() - 1.0)
+        (PASSIVE_SHAPE * strain / PASSIVE_STRAIN_AT_MAX_FORCE).exp_m1() / PASSIVE_NORMALIZER
     }
 }
 
@@ -71,7 +72,7 @@ pub fn muscle_force(
     path_velocity: f64,
     strength_scale: f64,
 ) -> MuscleForce {
-    let cos_pennation = muscle.pennation_angle.cos();
+    let cos_pennation = muscle.cos_pennation;
     let fiber_length = ((path_length - muscle.tendon_slack_length) / cos_pennation).max(0.0);
     let fiber_velocity = path_velocity / cos_pennation;
     let normalized_length = fiber_length / muscle.optimal_fiber_length;
@@ -86,5 +87,16 @@ pub fn muscle_force(
         fiber_length,
         fiber_velocity,
         tension: fiber_force * cos_pennation,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn passive_normalizer_is_e_to_the_shape_minus_one() {
+        assert_eq!(PASSIVE_NORMALIZER, PASSIVE_SHAPE.exp() - 1.0);
+        assert!((passive_force_length(1.0 + PASSIVE_STRAIN_AT_MAX_FORCE) - 1.0).abs() < 1e-15);
     }
 }

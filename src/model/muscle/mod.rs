@@ -7,7 +7,7 @@ mod path_coefficients;
 pub mod properties;
 
 pub use hill::{muscle_force, MuscleForce};
-pub use path::{MusclePath, PathPoint};
+pub use path::{MusclePath, PathPoint, Pose};
 pub use properties::{muscles, MuscleProperties};
 
 /// Number of muscles in the model.

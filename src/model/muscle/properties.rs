@@ -26,6 +26,8 @@ pub struct MuscleProperties {
     pub tendon_slack_length: f64,
     /// Pennation angle (rad), taken as constant.
     pub pennation_angle: f64,
+    /// cos(pennation_angle), used on every force evaluation.
+    pub cos_pennation: f64,
     /// Maximum contraction velocity (m/s).
     pub max_contraction_velocity: f64,
     /// Muscle-tendon path over both joints.
@@ -114,6 +116,7 @@ pub fn muscles() -> [MuscleProperties; MUSCLE_COUNT] {
             optimal_fiber_length: l_opt,
             tendon_slack_length: l_slack,
             pennation_angle: pennation_deg.to_radians(),
+            cos_pennation: pennation_deg.to_radians().cos(),
             max_contraction_velocity: MAX_CONTRACTION_VELOCITY_IN_OPTIMAL_LENGTHS * l_opt,
             path: MusclePath::new(l_ref, coefficients),
         },
