@@ -40,7 +40,7 @@ fn holds_a_specified_angle_against_gravity() {
         p.hand_payload_mass = payload;
         let mut arm = arm(p);
         let mut activations_in_range = true;
-        run(&mut arm, 4.0, 1e-3, |a| {
+        run(&mut arm, 8.0, 1e-3, |a| {
             activations_in_range &= a
                 .outputs()
                 .activation

@@ -87,10 +87,14 @@ impl Default for Parameters {
             // Near full extension: the start of the paper's fast flexion.
             elbow_angle_start: 0.2,
             forearm_angle_start: 0.0,
-            // Tuned on the fast-step scenarios (see tools/ and the report).
+            // Elbow: the tuning tool's optimum on the fast steps (tools/tune_pid.py:
+            // kp 13.3, ki 1.07, kd 0.8) with the gains moved to kp 12, ki 5 so
+            // that the integral also removes the holding error against gravity
+            // (≤ 1e-3 rad) while the steps keep their overshoot ≤ 0.05 rad and
+            // the fast flexion-and-back its 0.5–0.7 s (report: results/report).
             pid_elbow: PidGains {
-                kp: 10.0,
-                ki: 20.0,
+                kp: 12.0,
+                ki: 5.0,
                 kd: 0.8,
             },
             pid_forearm: PidGains {
