@@ -378,6 +378,7 @@ impl Arm {
                 &self.physics,
                 p.shoulder_flexion,
                 p.muscle_strength_scale,
+                self.inputs.cocontraction,
                 &self.plans[0].at(t),
                 &self.plans[1].at(t),
             )

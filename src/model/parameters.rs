@@ -104,23 +104,23 @@ impl Default for Parameters {
             },
             pid_derivative_filter_time: 0.01,
             controller_mode: ControllerMode::Paper,
-            // Human mode, chosen on the fast flexion-and-back (see the
+            // Human mode plan, chosen on the fast flexion-and-back (see the
             // validation report): the fastest plan whose feedforward keeps the
-            // triceps command at the volunteers' EMG level, and reflex-like
-            // proportional-derivative feedback (no integral: the internal
-            // model carries gravity) weak enough not to fight the plan.
+            // triceps command at the volunteers' EMG level.
             human_movement_time: 0.36,
             human_flexion_acceleration_share: 0.12,
             human_extension_acceleration_share: 0.5,
+            // Feedback gains: the tuning tool's result for human mode
+            // (tools/tune_pid.py, results/tuning.json).
             human_pid_elbow: PidGains {
-                kp: 0.25,
-                ki: 0.0,
-                kd: 0.03,
+                kp: 0.185,
+                ki: 0.433,
+                kd: 0.0242,
             },
             human_pid_forearm: PidGains {
-                kp: 0.5,
-                ki: 2.0,
-                kd: 0.05,
+                kp: 0.42,
+                ki: 2.18,
+                kd: 0.1,
             },
             hand_payload_mass: 0.0,
             shoulder_flexion: 0.0,

@@ -10,16 +10,18 @@ use crate::model::arm::Physics;
 use crate::model::dynamics::external_moments;
 use crate::model::muscle::{muscle_force, MuscleId, Pose, MUSCLE_COUNT};
 
-/// The active state (0–1) of each muscle for the planned motion: the elbow's
-/// agonist group shares the needed elbow moment at one common level (as the
-/// paper's groups do); the pronation moment still missing, after the side
-/// effect of that group (biceps supinates, PT pronates), comes from the pure
-/// pronator (PT) or supinator (SUP), so biceps is not switched off to hold
-/// the forearm.
+/// The active state (0–1) of each muscle for the planned motion, on top of
+/// the co-contraction level every muscle holds (whose net moment the model
+/// knows too): the elbow's agonist group shares the moment still needed at
+/// one common level (as the paper's groups do); the pronation moment still
+/// missing, after the side effect of that group (biceps supinates, PT
+/// pronates), comes from the pure pronator (PT) or supinator (SUP), so biceps
+/// is not switched off to hold the forearm.
 pub fn feedforward(
     physics: &Physics,
     shoulder_flexion: f64,
     strength_scale: f64,
+    cocontraction: f64,
     elbow: &PlannedMotion,
     forearm: &PlannedMotion,
 ) -> [f64; MUSCLE_COUNT] {
@@ -41,7 +43,8 @@ pub fn feedforward(
             .moment(forearm.angle, forearm.velocity);
 
     // Moments of each muscle's active force at full activation, at the
-    // planned pose and speed; the passive forces come for free.
+    // planned pose and speed; the passive forces and the co-contraction's
+    // share come for free.
     let mut active_moments = [(0.0, 0.0); MUSCLE_COUNT];
     let pose = Pose::new(elbow.angle, forearm.angle);
     for (m, muscle) in physics.muscles.iter().enumerate() {
@@ -51,8 +54,9 @@ pub fn feedforward(
         let passive = muscle_force(muscle, 0.0, path.length, velocity, strength_scale).tension;
         let active =
             muscle_force(muscle, 1.0, path.length, velocity, strength_scale).tension - passive;
-        elbow_needed -= passive * path.elbow_moment_arm;
-        forearm_needed -= passive * path.forearm_moment_arm;
+        let baseline = passive + cocontraction * active;
+        elbow_needed -= baseline * path.elbow_moment_arm;
+        forearm_needed -= baseline * path.forearm_moment_arm;
         active_moments[m] = (
             active * path.elbow_moment_arm,
             active * path.forearm_moment_arm,
@@ -67,20 +71,20 @@ pub fn feedforward(
         .map(|m| active_moments[m].0.abs())
         .sum();
     let level = if capacity > 0.0 {
-        (elbow_needed.abs() / capacity).min(1.0)
+        (elbow_needed.abs() / capacity).min(1.0 - cocontraction)
     } else {
         0.0
     };
-    let mut active = [0.0; MUSCLE_COUNT];
+    let mut active = [cocontraction; MUSCLE_COUNT];
     for (m, a) in active.iter_mut().enumerate() {
         if group(m) {
-            *a = level;
+            *a += level;
         }
     }
 
     // The pronation moment still missing, from PT or SUP.
     let side_effect: f64 = (0..MUSCLE_COUNT)
-        .map(|m| active[m] * active_moments[m].1)
+        .map(|m| (active[m] - cocontraction) * active_moments[m].1)
         .sum();
     let missing = forearm_needed - side_effect;
     let corrector = if missing >= 0.0 {
