@@ -445,11 +445,11 @@ impl Arm {
             self.inputs.cocontraction,
         );
         if p.controller_mode == ControllerMode::Human {
-            // Feedforward and feedback add in each muscle's command.
+            // Feedforward (co-contraction included) and feedback add in each
+            // muscle's command.
             let feedback = excitations(elbow_pid.output, forearm_pid.output, 0.0);
             for m in 0..MUSCLE_COUNT {
-                excitation[m] =
-                    (self.inputs.cocontraction + feedforward[m] + feedback[m]).clamp(0.0, 1.0);
+                excitation[m] = (feedforward[m] + feedback[m]).clamp(0.0, 1.0);
             }
         }
 
