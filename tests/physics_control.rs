@@ -276,3 +276,15 @@ fn outputs_stay_finite_and_in_range_under_extreme_loads() {
         assert_eq!(o.activation.len(), MUSCLE_COUNT);
     });
 }
+
+#[test]
+fn times_beyond_double_precision_resolution_fail_cleanly() {
+    // At t = 1e13 s a 0.25 ms grid is below the resolution of f64 (≈ 2 ms there).
+    let mut arm = Arm::new(Parameters::default(), Inputs::holding(0.2, 0.0), 1e13).unwrap();
+    let before = *arm.state();
+    assert!(matches!(
+        arm.advance(0.01),
+        Err(activearm::model::StepError::TimeResolution { .. })
+    ));
+    assert_eq!(*arm.state(), before, "the state is kept");
+}

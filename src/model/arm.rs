@@ -251,8 +251,17 @@ impl Arm {
         let end = self.time + h;
         let step = self.parameters.solver_step_size;
         let (mut anchor_time, mut anchor_state) = (self.anchor_time, self.anchor_state);
+        // Steps from the anchor to the end: those of h, plus the anchor's lag
+        // and the partial ones at both ends.
+        let step_budget = ((end - anchor_time) / step).ceil() + 3.0;
+        let mut steps_taken = 0.0;
         let state = loop {
             let (next, on_grid) = next_step_end(self.start_time, step, anchor_time, end);
+            steps_taken += 1.0;
+            if next <= anchor_time || steps_taken > step_budget {
+                // Times so large that the grid is below double precision.
+                return Err(StepError::TimeResolution { time: anchor_time });
+            }
             let state = self.integrate(anchor_time, &anchor_state, next - anchor_time);
             if !state.is_finite() {
                 return Err(StepError::NonFiniteState { time: anchor_time });

@@ -52,6 +52,9 @@ pub enum StepError {
     /// The state became non-finite at the given time; the model keeps the
     /// last finite state.
     NonFiniteState { time: f64 },
+    /// At this time the internal step grid is finer than double precision
+    /// resolves, so the integration could not advance.
+    TimeResolution { time: f64 },
 }
 
 impl fmt::Display for StepError {
@@ -63,6 +66,10 @@ impl fmt::Display for StepError {
             StepError::NonFiniteState { time } => write!(
                 f,
                 "the state became non-finite at t = {time} s; the last finite state is kept"
+            ),
+            StepError::TimeResolution { time } => write!(
+                f,
+                "at t = {time} s the internal step is below the time's floating-point resolution"
             ),
         }
     }
