@@ -83,19 +83,7 @@ fn callbacks() -> fmi2CallbackFunctions {
     // SAFETY: `quiet` reads none of its arguments; on x86-64 System V and
     // AArch64 Linux a variadic caller passes the first six arguments as a
     // non-variadic one would.
-    let logger = unsafe {
-        std::mem::transmute::<
-            NonVariadic,
-            unsafe extern "C" fn(
-                fmi2ComponentEnvironment,
-                fmi2String,
-                fmi2Status,
-                fmi2String,
-                fmi2String,
-                ...
-            ),
-        >(quiet)
-    };
+    let logger = unsafe { std::mem::transmute::<NonVariadic, fmi2LoggerFunction>(quiet) };
     fmi2CallbackFunctions {
         logger: Some(logger),
         allocateMemory: None,

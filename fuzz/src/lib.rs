@@ -100,17 +100,7 @@ type Plain = unsafe extern "C" fn(
 pub fn callbacks(with_logger: bool) -> fmi2CallbackFunctions {
     // SAFETY: same ABI for the arguments the FMU passes; see `logger`.
     let logger = unsafe {
-        std::mem::transmute::<
-            Plain,
-            unsafe extern "C" fn(
-                fmi2ComponentEnvironment,
-                fmi2String,
-                fmi2Status,
-                fmi2String,
-                fmi2String,
-                ...
-            ),
-        >(logger)
+        std::mem::transmute::<Plain, fmi2LoggerFunction>(logger)
     };
     fmi2CallbackFunctions {
         logger: with_logger.then_some(logger),

@@ -55,17 +55,19 @@ impl fmi2StatusKind {
     pub const fmi2Terminated: fmi2StatusKind = fmi2StatusKind(3);
 }
 
-/// The host's logger; called with the format `"%s"` and one string argument.
-pub type fmi2CallbackLogger = Option<
-    unsafe extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-        ...
-    ),
->;
+/// The host's logger function; called with the format `"%s"` and one
+/// string argument.
+pub type fmi2LoggerFunction = unsafe extern "C" fn(
+    fmi2ComponentEnvironment,
+    fmi2String,
+    fmi2Status,
+    fmi2String,
+    fmi2String,
+    ...
+);
+
+/// The logger member of the callbacks: may be NULL.
+pub type fmi2CallbackLogger = Option<fmi2LoggerFunction>;
 pub type fmi2CallbackAllocateMemory = Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>;
 pub type fmi2CallbackFreeMemory = Option<unsafe extern "C" fn(*mut c_void)>;
 pub type fmi2StepFinished = Option<unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2Status)>;

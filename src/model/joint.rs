@@ -58,26 +58,29 @@ impl PassiveJoint {
         }
     }
 
+    /// The two end stops' exponentials at an angle: e^((min − θ)/δ) and
+    /// e^((θ − max)/δ), capped at e^50 so that no load makes them infinite.
+    fn end_stop_exponentials(&self, angle: f64) -> (f64, f64) {
+        (
+            ((self.range.0 - angle) / self.end_stop_decay)
+                .min(50.0)
+                .exp(),
+            ((angle - self.range.1) / self.end_stop_decay)
+                .min(50.0)
+                .exp(),
+        )
+    }
+
     /// End-stop moment at an angle (N·m): pushes back into the range. Smooth
     /// (analytic) everywhere, negligible away from the limits.
     pub fn end_stop(&self, angle: f64) -> f64 {
-        let below = ((self.range.0 - angle) / self.end_stop_decay)
-            .min(50.0)
-            .exp();
-        let above = ((angle - self.range.1) / self.end_stop_decay)
-            .min(50.0)
-            .exp();
+        let (below, above) = self.end_stop_exponentials(angle);
         self.end_stop_moment * (below - above)
     }
 
     /// Stiffness of the end stops at an angle (N·m/rad): −d(end_stop)/dθ.
     pub fn end_stop_stiffness(&self, angle: f64) -> f64 {
-        let below = ((self.range.0 - angle) / self.end_stop_decay)
-            .min(50.0)
-            .exp();
-        let above = ((angle - self.range.1) / self.end_stop_decay)
-            .min(50.0)
-            .exp();
+        let (below, above) = self.end_stop_exponentials(angle);
         self.end_stop_moment / self.end_stop_decay * (below + above)
     }
 

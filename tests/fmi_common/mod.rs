@@ -76,19 +76,7 @@ type NonVariadic = unsafe extern "C" fn(
 /// The callbacks with the recording logger (test-only transmute, see `record`).
 pub fn callbacks(log: &Log) -> fmi2CallbackFunctions {
     // SAFETY: same ABI for the arguments the FMU passes; see `record`.
-    let logger = unsafe {
-        std::mem::transmute::<
-            NonVariadic,
-            unsafe extern "C" fn(
-                fmi2ComponentEnvironment,
-                fmi2String,
-                fmi2Status,
-                fmi2String,
-                fmi2String,
-                ...
-            ),
-        >(record)
-    };
+    let logger = unsafe { std::mem::transmute::<NonVariadic, fmi2LoggerFunction>(record) };
     fmi2CallbackFunctions {
         logger: Some(logger),
         allocateMemory: None,
