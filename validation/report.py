@@ -158,6 +158,7 @@ def tuning_section(path, fmu, overrides):
 def human_section(all_rows, modes_config, skipped_human):
     lines = ["## Human configuration (beyond the paper)", "",
              modes_config["human"]["description"], "",
+             modes_config["human"].get("design", "").strip(), "",
              "Parameters: " + ", ".join(f"`{k}` = {v}" for k, v in
                                          modes_config["human"]["parameters"].items()), "",
              "Surface EMG measures the neural command, so the experiment's EMG peaks compare "
