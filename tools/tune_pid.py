@@ -8,7 +8,9 @@ from the model's current default gains (the elbow first, then the forearm
 with the elbow's result fixed): try each gain x/÷ a factor (2 at first), move
 to the best improvement (by at least 1 ms of J), halve the log step when none
 improves, stop when the factor is below 1.02 or after --max-evaluations.
-A zero default gain starts at 0.01 (log space cannot leave 0). There is no
+A zero default gain starts at 0.01 (log space cannot leave 0). Gains stay
+at or below MAX_GAIN: beyond it the literal speed criterion rewards on/off
+control (a pronation kp of 320 chattered), which no muscle does. There is no
 randomness, so runs are reproducible. Prints every accepted point
 and the best gains, and writes (merges into) results/tuning.json, whose
 "recommended_defaults" are the gains to make the model's defaults.
@@ -35,6 +37,7 @@ from validation.objective import (EXPERIMENT_RANGE, GAINS, PENALTY, RANGE_WEIGHT
 
 MIN_IMPROVEMENT = 1e-3  # s: smaller changes of J are not accepted
 ZERO_START = 0.01       # where a zero default gain starts (log-space search)
+MAX_GAIN = 50.0         # largest gain the search may try
 
 
 def compass_search(f, x0, factor=2.0, min_factor=1.02, max_evaluations=200, log=print):
@@ -50,6 +53,8 @@ def compass_search(f, x0, factor=2.0, min_factor=1.02, max_evaluations=200, log=
             for sign in (1.0, -1.0):
                 y = x.copy()
                 y[i] += sign * step
+                if y[i] > math.log(MAX_GAIN):
+                    continue
                 fy = f(np.exp(y))
                 evaluations += 1
                 if fy < fx - MIN_IMPROVEMENT and (best is None or fy < best[1]):

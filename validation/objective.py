@@ -19,8 +19,11 @@ movements are the flexion and back of scenario 1 (overshoot there: the
 excursion below the initial angle after the return) and the three steps of
 scenario 2; for the forearm, the three pronation/supination steps of
 scenario 4b plus W · the pronation deviation during the fast flexion of
-scenario 4a. Used by tools/tune_pid.py and by the report (J at the FMU's
-defaults).
+scenario 4a. For the elbow also the holding of scenario 0 (90° against
+gravity with 2 kg in the hand): a steady-state error above its 1e-3 rad
+counts as a failed movement, so that the integral gain still removes the
+holding error (issue 2). Used by tools/tune_pid.py and by the report (J at
+the FMU's defaults).
 """
 
 import math
@@ -61,6 +64,8 @@ class Objective:
                 raise LookupError(f"the FMU has no parameter {n}")
         if dof == "elbow":
             self.scenarios = [_scenario("fast_flexion"), _scenario("two_positions")]
+            if mode == "paper":
+                self.scenarios.append(_scenario("holding"))
         else:
             self.scenarios = [_scenario("elbow_hold_during_pronation"),
                               _scenario("pronation_hold_during_flexion")]
@@ -110,8 +115,13 @@ class Objective:
                 elif spec["kind"] == "hold" and spec["dof"] == self.dof:
                     dev = m.max_abs_deviation(t, r[f"{self.dof}.angle"], r[f"{self.dof}.target"],
                                               spec["t0"], spec["t1"])
-                    detail["hold_during_flexion"] = dev
-                    oscillation += dev
+                    detail[f"hold_{s.name}"] = dev
+                    limit = spec.get("reference", {}).get("max_deviation", {}).get("max")
+                    if s.name == "holding":
+                        if limit is not None and dev > limit:
+                            failures += 1
+                    else:
+                        oscillation += dev
         J = movement + W_OSCILLATION * oscillation + PENALTY * failures
         if self.constrained:
             J += RANGE_WEIGHT * outside

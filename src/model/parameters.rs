@@ -87,20 +87,20 @@ impl Default for Parameters {
             // Near full extension: the start of the paper's fast flexion.
             elbow_angle_start: 0.2,
             forearm_angle_start: 0.0,
-            // Elbow: the tuning tool's optimum on the fast steps (tools/tune_pid.py:
-            // kp 13.3, ki 1.07, kd 0.8) with the gains moved to kp 12, ki 5 so
-            // that the integral also removes the holding error against gravity
-            // (≤ 1e-3 rad) while the steps keep their overshoot ≤ 0.05 rad and
-            // the fast flexion-and-back its 0.5–0.7 s (report: results/report).
+            // The tuning tool's result (tools/tune_pid.py; objective in
+            // validation/objective.py, values in results/tuning.json and the
+            // report): fast steps with little oscillation, the fast flexion
+            // within the experiment's 0.5–0.7 s, the holding error against
+            // gravity ≤ 1e-3 rad, gains ≤ 50.
             pid_elbow: PidGains {
-                kp: 12.0,
+                kp: 12.5,
                 ki: 5.0,
                 kd: 0.8,
             },
             pid_forearm: PidGains {
-                kp: 20.0,
-                ki: 20.0,
-                kd: 0.8,
+                kp: 40.0,
+                ki: 47.6,
+                kd: 0.1,
             },
             pid_derivative_filter_time: 0.01,
             controller_mode: ControllerMode::Paper,
