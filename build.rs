@@ -1,5 +1,6 @@
-//! Derives the model's GUID from the variable declaration and the version,
-//! and generates the C header of the FMI API with cbindgen.
+//! Derives the model's GUID from the variable declaration, the layout of the
+//! serialized FMU state and the version, and generates the C header of the
+//! FMI API with cbindgen.
 
 use std::env;
 use std::fs;
@@ -12,6 +13,12 @@ fn main() {
         "src/model/parameters.rs",
         "src/model/inputs.rs",
         "src/model/state.rs",
+        // What a serialized FMU state holds: a blob from another layout must
+        // not be taken for this model's.
+        "src/model/arm.rs",
+        "src/model/controller/movement_plan.rs",
+        "src/fmi/fmu_state.rs",
+        "src/fmi/instance.rs",
     ] {
         println!("cargo:rerun-if-changed={file}");
         identity.extend(fs::read(file).expect("interface source readable"));

@@ -222,7 +222,11 @@ fn activation_dynamics_lag_the_excitation() {
 #[test]
 fn invalid_parameters_are_named() {
     type Spoil = fn(&mut Parameters);
-    let cases: [(&str, Spoil); 5] = [
+    let cases: [(&str, Spoil); 7] = [
+        ("human.flexion_acceleration_share", |p| {
+            p.human_flexion_acceleration_share = 0.0
+        }),
+        ("human.movement_time", |p| p.human_movement_time = 0.0),
         ("hand.payload_mass", |p| p.hand_payload_mass = -1.0),
         ("segment.mass_scale", |p| p.segment_mass_scale = 0.0),
         ("pid.elbow.kp", |p| p.pid_elbow.kp = f64::NAN),
@@ -287,4 +291,26 @@ fn times_beyond_double_precision_resolution_fail_cleanly() {
         Err(activearm::model::StepError::TimeResolution { .. })
     ));
     assert_eq!(*arm.state(), before, "the state is kept");
+}
+
+#[test]
+fn snapshots_with_a_corrupt_plan_are_rejected() {
+    let mut p = Parameters::default();
+    p.controller_mode = activearm::model::ControllerMode::Human;
+    let mut arm = arm(p);
+    arm.set_inputs(Inputs::holding(1.0, 0.0)).unwrap();
+    arm.advance(0.05).unwrap();
+    assert!(Arm::from_snapshot(arm.snapshot()).is_ok());
+    let mut corrupt = arm.snapshot();
+    corrupt.plans[0].current.target = f64::NAN;
+    assert!(matches!(
+        Arm::from_snapshot(corrupt),
+        Err(SetupError::InvalidPlan)
+    ));
+    let mut foreign = arm.snapshot();
+    foreign.plans[1].current.duration *= 2.0;
+    assert!(matches!(
+        Arm::from_snapshot(foreign),
+        Err(SetupError::InvalidPlan)
+    ));
 }

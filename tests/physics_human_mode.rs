@@ -5,12 +5,12 @@
 #![allow(clippy::field_reassign_with_default)]
 
 use activearm::model::activation::{activation_rate, excitation_for};
-use activearm::model::controller::MovementPlan;
+use activearm::model::controller::{MovementPlan, PlanSegment};
 use activearm::model::{Arm, ControllerMode, Inputs, MuscleId, Parameters};
 
 #[test]
 fn skewed_minimum_jerk_plan_is_smooth_and_reaches_its_target() {
-    let plan = MovementPlan {
+    let plan = PlanSegment {
         start_angle: 0.2,
         target: 1.8,
         start_time: 1.0,
@@ -43,6 +43,25 @@ fn skewed_minimum_jerk_plan_is_smooth_and_reaches_its_target() {
             .fold(0.0, f64::max)
     };
     assert!((extreme(1.0) / extreme(-1.0) - 4.0).abs() < 0.1);
+}
+
+#[test]
+fn a_new_plan_keeps_the_reference_continuous_until_it_starts() {
+    let rest = MovementPlan::resting(0.2, 0.0, 0.3);
+    let moving = rest.replanned(1.8, 0.1, 0.2);
+    // Retargeted mid-movement, to start 35 ms later.
+    let back = moving.replanned(0.2, 0.25, 0.5);
+    for k in 0..1000 {
+        let t = 0.2 + k as f64 * 1e-4;
+        let (a, b) = (back.at(t).angle, back.at(t + 1e-7).angle);
+        assert!((a - b).abs() < 1e-4, "jump at {t}: {a} -> {b}");
+    }
+    assert_eq!(
+        back.at(0.24).angle,
+        moving.at(0.24).angle,
+        "the old plan holds until the new starts"
+    );
+    assert!((back.at(2.0).angle - 0.2).abs() < 1e-12);
 }
 
 #[test]

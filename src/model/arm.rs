@@ -121,7 +121,17 @@ impl Arm {
         arm.state.delayed_excitation = [report.excitation; DELAY_STAGES];
         arm.anchor_state = arm.state;
         arm.refresh_outputs();
+        arm.check_finite()?;
         Ok(arm)
+    }
+
+    /// Rejects a set-up whose state or outputs are not finite.
+    fn check_finite(&self) -> Result<(), SetupError> {
+        if self.state.is_finite() && self.anchor_state.is_finite() && self.outputs.is_finite() {
+            Ok(())
+        } else {
+            Err(SetupError::NonFiniteState)
+        }
     }
 
     /// Restores an arm from a snapshot, checking it as a fresh set-up.
@@ -139,8 +149,17 @@ impl Arm {
         arm.time = snapshot.time;
         arm.anchor_state = snapshot.anchor_state;
         arm.anchor_time = snapshot.anchor_time;
+        let duration = arm.parameters.human_movement_time;
+        if !snapshot
+            .plans
+            .iter()
+            .all(|plan| plan.is_valid() && plan.current.duration == duration)
+        {
+            return Err(SetupError::InvalidPlan);
+        }
         arm.plans = snapshot.plans;
         arm.refresh_outputs();
+        arm.check_finite()?;
         Ok(arm)
     }
 
@@ -199,7 +218,7 @@ impl Arm {
         let (elbow_target, forearm_target) = self.clamped_targets();
         let start = self.time + self.parameters.reaction_lead();
         let [elbow_plan, forearm_plan] = &mut self.plans;
-        if elbow_plan.target != elbow_target {
+        if elbow_plan.target() != elbow_target {
             let flexing = elbow_target > elbow_plan.at(start).angle;
             let share = if flexing {
                 self.parameters.human_flexion_acceleration_share
@@ -208,7 +227,7 @@ impl Arm {
             };
             *elbow_plan = elbow_plan.replanned(elbow_target, start, share);
         }
-        if forearm_plan.target != forearm_target {
+        if forearm_plan.target() != forearm_target {
             *forearm_plan = forearm_plan.replanned(forearm_target, start, 0.5);
         }
     }

@@ -84,6 +84,8 @@ pub enum SetupError {
     Input(InputError),
     /// A restored state holds a non-finite value.
     NonFiniteState,
+    /// A restored movement plan is non-finite or does not fit the parameters.
+    InvalidPlan,
 }
 
 impl fmt::Display for SetupError {
@@ -92,6 +94,10 @@ impl fmt::Display for SetupError {
             SetupError::Parameter(e) => e.fmt(f),
             SetupError::Input(e) => e.fmt(f),
             SetupError::NonFiniteState => write!(f, "the state holds a non-finite value"),
+            SetupError::InvalidPlan => write!(
+                f,
+                "the movement plan is non-finite or does not fit human.movement_time"
+            ),
         }
     }
 }

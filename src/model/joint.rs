@@ -84,10 +84,10 @@ impl PassiveJoint {
         self.end_stop_moment / self.end_stop_decay * (below + above)
     }
 
-    /// Potential energy stored in the end stops (J), with end_stop = −dV/dθ.
+    /// Potential energy stored in the end stops (J), with end_stop = −dV/dθ
+    /// (within the exponentials' cap).
     pub fn end_stop_energy(&self, angle: f64) -> f64 {
-        let below = ((self.range.0 - angle) / self.end_stop_decay).exp();
-        let above = ((angle - self.range.1) / self.end_stop_decay).exp();
+        let (below, above) = self.end_stop_exponentials(angle);
         self.end_stop_moment * self.end_stop_decay * (below + above)
     }
 

@@ -28,3 +28,26 @@ pub struct Outputs {
     pub elbow_muscle_moment: f64,
     pub forearm_muscle_moment: f64,
 }
+
+impl Outputs {
+    /// True when every output is finite.
+    pub fn is_finite(&self) -> bool {
+        let scalars = [
+            self.elbow_angle,
+            self.elbow_velocity,
+            self.forearm_angle,
+            self.forearm_velocity,
+            self.controller_elbow_output,
+            self.controller_forearm_output,
+            self.elbow_muscle_moment,
+            self.forearm_muscle_moment,
+        ];
+        scalars
+            .iter()
+            .chain(&self.activation)
+            .chain(&self.excitation)
+            .chain(&self.force)
+            .chain(&self.hand_position)
+            .all(|v| v.is_finite())
+    }
+}

@@ -264,6 +264,21 @@ impl Parameters {
             p.solver_step_size,
             ranges::SOLVER_STEP_SIZE,
         )?;
+        check(
+            "human.movement_time",
+            p.human_movement_time,
+            ranges::HUMAN_MOVEMENT_TIME,
+        )?;
+        check(
+            "human.flexion_acceleration_share",
+            p.human_flexion_acceleration_share,
+            ranges::HUMAN_ACCELERATION_SHARE,
+        )?;
+        check(
+            "human.extension_acceleration_share",
+            p.human_extension_acceleration_share,
+            ranges::HUMAN_ACCELERATION_SHARE,
+        )?;
         Ok(())
     }
 }

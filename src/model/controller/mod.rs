@@ -9,6 +9,6 @@ pub mod muscle_roles;
 pub mod pid;
 
 pub use internal_model::feedforward;
-pub use movement_plan::{MovementPlan, PlannedMotion};
+pub use movement_plan::{MovementPlan, PlanSegment, PlannedMotion};
 pub use muscle_roles::{excitations, MUSCLE_ROLES};
 pub use pid::{pid_output, PidOutput};

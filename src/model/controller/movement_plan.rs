@@ -7,9 +7,9 @@
 
 use serde::{Deserialize, Serialize};
 
-/// A movement from `start_angle` at `start_time` to `target`.
+/// One planned movement from `start_angle` at `start_time` to `target`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct MovementPlan {
+pub struct PlanSegment {
     pub start_angle: f64,
     pub target: f64,
     pub start_time: f64,
@@ -38,10 +38,10 @@ fn minimum_jerk(s: f64) -> (f64, f64, f64) {
     )
 }
 
-impl MovementPlan {
+impl PlanSegment {
     /// A plan resting at `angle`.
     pub fn resting(angle: f64, time: f64, duration: f64) -> Self {
-        MovementPlan {
+        PlanSegment {
             start_angle: angle,
             target: angle,
             start_time: time,
@@ -82,15 +82,81 @@ impl MovementPlan {
         }
     }
 
-    /// A new plan towards `target` from wherever this plan stands at `time`,
-    /// spending `acceleration_share` of its time accelerating.
-    pub fn replanned(&self, target: f64, time: f64, acceleration_share: f64) -> Self {
+    /// True when every field is finite, the duration positive and the share
+    /// strictly between 0 and 1.
+    pub fn is_valid(&self) -> bool {
+        [
+            self.start_angle,
+            self.target,
+            self.start_time,
+            self.duration,
+            self.acceleration_share,
+        ]
+        .iter()
+        .all(|v| v.is_finite())
+            && self.duration > 0.0
+            && self.acceleration_share > 0.0
+            && self.acceleration_share < 1.0
+    }
+}
+
+/// The plan in force: the current segment from its start time on, and before
+/// it the segment it replaced, so that a new plan starting one reaction time
+/// after the command leaves the reference continuous until then.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MovementPlan {
+    pub current: PlanSegment,
+    pub previous: PlanSegment,
+}
+
+impl MovementPlan {
+    /// A plan resting at `angle`.
+    pub fn resting(angle: f64, time: f64, duration: f64) -> Self {
+        let segment = PlanSegment::resting(angle, time, duration);
         MovementPlan {
-            start_angle: self.at(time).angle,
-            target,
-            start_time: time,
-            duration: self.duration,
-            acceleration_share,
+            current: segment,
+            previous: segment,
         }
+    }
+
+    /// The segment in force at `time`.
+    fn segment(&self, time: f64) -> &PlanSegment {
+        if time < self.current.start_time {
+            &self.previous
+        } else {
+            &self.current
+        }
+    }
+
+    /// The planned motion at `time`.
+    pub fn at(&self, time: f64) -> PlannedMotion {
+        self.segment(time).at(time)
+    }
+
+    /// The angle the plan is heading for.
+    pub fn target(&self) -> f64 {
+        self.current.target
+    }
+
+    /// A new plan towards `target` from where this plan stands at `start`
+    /// (the plan in force until then is kept), spending `acceleration_share`
+    /// of its time accelerating. A movement planned anew starts from rest.
+    pub fn replanned(&self, target: f64, start: f64, acceleration_share: f64) -> Self {
+        let before = *self.segment(start);
+        MovementPlan {
+            current: PlanSegment {
+                start_angle: before.at(start).angle,
+                target,
+                start_time: start,
+                duration: self.current.duration,
+                acceleration_share,
+            },
+            previous: before,
+        }
+    }
+
+    /// True when both segments are valid.
+    pub fn is_valid(&self) -> bool {
+        self.current.is_valid() && self.previous.is_valid()
     }
 }
