@@ -467,19 +467,19 @@ impl Arm {
         rate.forearm_error_integral = forearm_pid.integral_rate;
         rate.elbow_filtered_error = elbow_pid.filtered_error_rate;
         rate.forearm_filtered_error = forearm_pid.filtered_error_rate;
-        let mut excitation = excitations(
-            elbow_pid.output,
-            forearm_pid.output,
-            self.inputs.cocontraction,
-        );
-        if p.controller_mode == ControllerMode::Human {
-            // Feedforward (co-contraction included) and feedback add in each
-            // muscle's command.
-            let feedback = excitations(elbow_pid.output, forearm_pid.output, 0.0);
-            for m in 0..MUSCLE_COUNT {
-                excitation[m] = (feedforward[m] + feedback[m]).clamp(0.0, 1.0);
+        let excitation = match p.controller_mode {
+            ControllerMode::Paper => excitations(
+                elbow_pid.output,
+                forearm_pid.output,
+                self.inputs.cocontraction,
+            ),
+            ControllerMode::Human => {
+                // Feedforward (co-contraction included) and feedback add in
+                // each muscle's command.
+                let feedback = excitations(elbow_pid.output, forearm_pid.output, 0.0);
+                std::array::from_fn(|m| (feedforward[m] + feedback[m]).clamp(0.0, 1.0))
             }
-        }
+        };
 
         // Neural delay, then activation dynamics.
         let delayed = if p.neural_delay > 0.0 {

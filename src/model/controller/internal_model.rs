@@ -8,7 +8,7 @@ use super::movement_plan::PlannedMotion;
 use super::muscle_roles::MUSCLE_ROLES;
 use crate::model::arm::Physics;
 use crate::model::dynamics::external_moments;
-use crate::model::muscle::{muscle_force, MuscleId, Pose, MUSCLE_COUNT};
+use crate::model::muscle::{tension_parts, MuscleId, Pose, MUSCLE_COUNT};
 
 /// The active state (0–1) of each muscle for the planned motion, on top of
 /// the co-contraction level every muscle holds (whose net moment the model
@@ -51,9 +51,8 @@ pub fn feedforward(
         let path = muscle.path.at_pose(&pose);
         let velocity =
             -(path.elbow_moment_arm * elbow.velocity + path.forearm_moment_arm * forearm.velocity);
-        let passive = muscle_force(muscle, 0.0, path.length, velocity, strength_scale).tension;
-        let active =
-            muscle_force(muscle, 1.0, path.length, velocity, strength_scale).tension - passive;
+        let (_, _, tension) = tension_parts(muscle, path.length, velocity, strength_scale);
+        let (active, passive) = (tension.active_at_full_activation, tension.passive);
         let baseline = passive + cocontraction * active;
         elbow_needed -= baseline * path.elbow_moment_arm;
         forearm_needed -= baseline * path.forearm_moment_arm;

@@ -63,6 +63,39 @@ pub struct MuscleForce {
     pub tension: f64,
 }
 
+/// The two parts of a muscle's tension along its path (N): what the
+/// contractile element gives at full activation, and the parallel elastic
+/// element's force.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TensionParts {
+    pub active_at_full_activation: f64,
+    pub passive: f64,
+}
+
+/// Fibre length and velocity of a muscle on a rigid tendon, and its
+/// tension parts, at a path length (m) and lengthening velocity (m/s).
+/// `strength_scale` multiplies F_max.
+pub fn tension_parts(
+    muscle: &MuscleProperties,
+    path_length: f64,
+    path_velocity: f64,
+    strength_scale: f64,
+) -> (f64, f64, TensionParts) {
+    let cos_pennation = muscle.cos_pennation;
+    let fiber_length = ((path_length - muscle.tendon_slack_length) / cos_pennation).max(0.0);
+    let fiber_velocity = path_velocity / cos_pennation;
+    let normalized_length = fiber_length / muscle.optimal_fiber_length;
+    let normalized_velocity = fiber_velocity / muscle.max_contraction_velocity;
+    let scale = muscle.max_isometric_force * strength_scale * cos_pennation;
+    let parts = TensionParts {
+        active_at_full_activation: scale
+            * active_force_length(normalized_length)
+            * force_velocity(normalized_velocity),
+        passive: scale * passive_force_length(normalized_length),
+    };
+    (fiber_length, fiber_velocity, parts)
+}
+
 /// Force of a muscle at the given active state (0–1), path length (m) and
 /// path lengthening velocity (m/s). `strength_scale` multiplies F_max.
 pub fn muscle_force(
@@ -72,21 +105,12 @@ pub fn muscle_force(
     path_velocity: f64,
     strength_scale: f64,
 ) -> MuscleForce {
-    let cos_pennation = muscle.cos_pennation;
-    let fiber_length = ((path_length - muscle.tendon_slack_length) / cos_pennation).max(0.0);
-    let fiber_velocity = path_velocity / cos_pennation;
-    let normalized_length = fiber_length / muscle.optimal_fiber_length;
-    let normalized_velocity = fiber_velocity / muscle.max_contraction_velocity;
-    let fiber_force = muscle.max_isometric_force
-        * strength_scale
-        * (active_state
-            * active_force_length(normalized_length)
-            * force_velocity(normalized_velocity)
-            + passive_force_length(normalized_length));
+    let (fiber_length, fiber_velocity, parts) =
+        tension_parts(muscle, path_length, path_velocity, strength_scale);
     MuscleForce {
         fiber_length,
         fiber_velocity,
-        tension: fiber_force * cos_pennation,
+        tension: active_state * parts.active_at_full_activation + parts.passive,
     }
 }
 

@@ -6,7 +6,7 @@ pub mod path;
 mod path_coefficients;
 pub mod properties;
 
-pub use hill::{muscle_force, MuscleForce};
+pub use hill::{muscle_force, tension_parts, MuscleForce, TensionParts};
 pub use path::{MusclePath, PathPoint, Pose};
 pub use properties::{muscles, MuscleProperties};
 
