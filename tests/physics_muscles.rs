@@ -5,7 +5,9 @@ use std::f64::consts::FRAC_PI_2;
 
 use activearm::model::controller::MUSCLE_ROLES;
 use activearm::model::joint::{ELBOW_RANGE, PRONATION_RANGE};
-use activearm::model::muscle::{muscle_force, muscles, MuscleId, MuscleProperties};
+use activearm::model::muscle::{
+    muscle_force, muscles, MuscleId, MuscleProperties, PathGeometry, Pose,
+};
 
 /// A deterministic spread of poses over the full range of motion.
 fn sampled_poses(count: usize) -> Vec<(f64, f64)> {
@@ -49,6 +51,20 @@ fn moment_arms_are_minus_the_length_gradient() {
                 at.forearm_moment_arm,
                 -d_forearm
             );
+        }
+    }
+}
+
+#[test]
+fn all_paths_at_once_equal_each_muscles_own_path() {
+    // The hot path evaluates the nine paths together; it must be the same
+    // function as each muscle's path, bit for bit.
+    let set = muscles();
+    let geometry = PathGeometry::new(&set);
+    for (elbow, forearm) in sampled_poses(200) {
+        let together = geometry.at_pose(&Pose::new(elbow, forearm));
+        for (muscle, at) in set.iter().zip(together) {
+            assert_eq!(at, muscle.path.at(elbow, forearm), "{:?}", muscle.id);
         }
     }
 }

@@ -11,7 +11,7 @@ use super::error::{SetupError, StepError};
 use super::inputs::Inputs;
 use super::integrator::{next_step_end, rk4_step};
 use super::joint::PassiveJoint;
-use super::muscle::{muscle_force, muscles, MuscleProperties, Pose, MUSCLE_COUNT};
+use super::muscle::{muscle_force, muscles, MuscleProperties, PathGeometry, Pose, MUSCLE_COUNT};
 use super::outputs::Outputs;
 use super::parameters::{ControllerMode, Parameters};
 use super::segments::SegmentInertia;
@@ -31,6 +31,8 @@ const MAX_SUBSTEPS: usize = 4096;
 #[derive(Debug, Clone)]
 pub struct Physics {
     pub muscles: [MuscleProperties; MUSCLE_COUNT],
+    /// The muscles' paths, evaluated together (built from `muscles`).
+    pub paths: PathGeometry,
     pub segments: SegmentInertia,
     pub elbow_joint: PassiveJoint,
     pub forearm_joint: PassiveJoint,
@@ -39,8 +41,10 @@ pub struct Physics {
 impl Physics {
     /// The cited anatomy, scaled and loaded as the parameters say.
     pub fn new(parameters: &Parameters) -> Self {
+        let muscles = muscles();
         Physics {
-            muscles: muscles(),
+            muscles,
+            paths: PathGeometry::new(&muscles),
             segments: SegmentInertia::new(
                 parameters.segment_mass_scale,
                 parameters.hand_payload_mass,
@@ -511,9 +515,10 @@ impl Arm {
         // Muscles: tension along each path, moments by its moment arms.
         let mut force = [0.0; MUSCLE_COUNT];
         let (mut elbow_muscle_moment, mut forearm_muscle_moment) = (0.0, 0.0);
-        let pose = Pose::new(state.elbow_angle, state.forearm_angle);
-        for (m, muscle) in physics.muscles.iter().enumerate() {
-            let path = muscle.path.at_pose(&pose);
+        let paths = physics
+            .paths
+            .at_pose(&Pose::new(state.elbow_angle, state.forearm_angle));
+        for (m, (muscle, path)) in physics.muscles.iter().zip(&paths).enumerate() {
             let lengthening_velocity = -(path.elbow_moment_arm * state.elbow_velocity
                 + path.forearm_moment_arm * state.forearm_velocity);
             let tension = muscle_force(

@@ -46,9 +46,10 @@ pub fn feedforward(
     // planned pose and speed; the passive forces and the co-contraction's
     // share come for free.
     let mut active_moments = [(0.0, 0.0); MUSCLE_COUNT];
-    let pose = Pose::new(elbow.angle, forearm.angle);
-    for (m, muscle) in physics.muscles.iter().enumerate() {
-        let path = muscle.path.at_pose(&pose);
+    let paths = physics
+        .paths
+        .at_pose(&Pose::new(elbow.angle, forearm.angle));
+    for (m, (muscle, path)) in physics.muscles.iter().zip(&paths).enumerate() {
         let velocity =
             -(path.elbow_moment_arm * elbow.velocity + path.forearm_moment_arm * forearm.velocity);
         let (_, _, tension) = tension_parts(muscle, path.length, velocity, strength_scale);

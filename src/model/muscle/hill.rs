@@ -72,6 +72,33 @@ pub struct TensionParts {
     pub passive: f64,
 }
 
+/// A muscle's fibre on a rigid tendon at a path length (m) and lengthening
+/// velocity (m/s): fibre length (m) and velocity (m/s), and both normalised.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Fiber {
+    length: f64,
+    velocity: f64,
+    normalized_length: f64,
+    normalized_velocity: f64,
+}
+
+impl Fiber {
+    fn new(muscle: &MuscleProperties, path_length: f64, path_velocity: f64) -> Self {
+        let beyond_slack = (path_length - muscle.tendon_slack_length).max(0.0);
+        Fiber {
+            length: beyond_slack / muscle.cos_pennation,
+            velocity: path_velocity / muscle.cos_pennation,
+            normalized_length: beyond_slack * muscle.normalized_length_per_path_length,
+            normalized_velocity: path_velocity * muscle.normalized_velocity_per_path_velocity,
+        }
+    }
+}
+
+/// F_max·strength·cos α: the tension along the path at f = 1 (N).
+fn tension_scale(muscle: &MuscleProperties, strength_scale: f64) -> f64 {
+    muscle.max_isometric_force * strength_scale * muscle.cos_pennation
+}
+
 /// Fibre length and velocity of a muscle on a rigid tendon, and its
 /// tension parts, at a path length (m) and lengthening velocity (m/s).
 /// `strength_scale` multiplies F_max.
@@ -81,23 +108,20 @@ pub fn tension_parts(
     path_velocity: f64,
     strength_scale: f64,
 ) -> (f64, f64, TensionParts) {
-    let cos_pennation = muscle.cos_pennation;
-    let fiber_length = ((path_length - muscle.tendon_slack_length) / cos_pennation).max(0.0);
-    let fiber_velocity = path_velocity / cos_pennation;
-    let normalized_length = fiber_length / muscle.optimal_fiber_length;
-    let normalized_velocity = fiber_velocity / muscle.max_contraction_velocity;
-    let scale = muscle.max_isometric_force * strength_scale * cos_pennation;
+    let fiber = Fiber::new(muscle, path_length, path_velocity);
+    let scale = tension_scale(muscle, strength_scale);
     let parts = TensionParts {
         active_at_full_activation: scale
-            * active_force_length(normalized_length)
-            * force_velocity(normalized_velocity),
-        passive: scale * passive_force_length(normalized_length),
+            * active_force_length(fiber.normalized_length)
+            * force_velocity(fiber.normalized_velocity),
+        passive: scale * passive_force_length(fiber.normalized_length),
     };
-    (fiber_length, fiber_velocity, parts)
+    (fiber.length, fiber.velocity, parts)
 }
 
 /// Force of a muscle at the given active state (0–1), path length (m) and
-/// path lengthening velocity (m/s). `strength_scale` multiplies F_max.
+/// path lengthening velocity (m/s). `strength_scale` multiplies F_max. A
+/// resting muscle (active state 0) skips its contractile element's curves.
 pub fn muscle_force(
     muscle: &MuscleProperties,
     active_state: f64,
@@ -105,12 +129,19 @@ pub fn muscle_force(
     path_velocity: f64,
     strength_scale: f64,
 ) -> MuscleForce {
-    let (fiber_length, fiber_velocity, parts) =
-        tension_parts(muscle, path_length, path_velocity, strength_scale);
+    let fiber = Fiber::new(muscle, path_length, path_velocity);
+    let active = if active_state == 0.0 {
+        0.0
+    } else {
+        active_state
+            * active_force_length(fiber.normalized_length)
+            * force_velocity(fiber.normalized_velocity)
+    };
+    let passive = passive_force_length(fiber.normalized_length);
     MuscleForce {
-        fiber_length,
-        fiber_velocity,
-        tension: active_state * parts.active_at_full_activation + parts.passive,
+        fiber_length: fiber.length,
+        fiber_velocity: fiber.velocity,
+        tension: tension_scale(muscle, strength_scale) * (active + passive),
     }
 }
 

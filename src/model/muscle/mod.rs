@@ -4,10 +4,12 @@
 pub mod hill;
 pub mod path;
 mod path_coefficients;
+pub mod path_geometry;
 pub mod properties;
 
 pub use hill::{muscle_force, tension_parts, MuscleForce, TensionParts};
-pub use path::{MusclePath, PathPoint, Pose};
+pub use path::{MusclePath, PathPoint, PathPolynomial, Pose};
+pub use path_geometry::PathGeometry;
 pub use properties::{muscles, MuscleProperties};
 
 /// Number of muscles in the model.

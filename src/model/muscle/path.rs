@@ -9,34 +9,125 @@ pub const REFERENCE_POSE: (f64, f64) = (FRAC_PI_2, 0.0);
 /// Highest power of either angle in a path polynomial.
 const MAX_POWER: usize = 4;
 
-/// Most terms of a path polynomial (i + j ≤ 4 and i ≤ 1 or j ≤ 1: 14).
-const MAX_TERMS: usize = 15;
+/// Powers (i, j) of the monomials θe^i·θp^j a path polynomial may use:
+/// i + j ≤ 4 with i ≤ 1 or j ≤ 1 (the fit's basis, tools/fit_muscle_paths.py);
+/// the constant term is the length's own.
+const MONOMIALS: [(usize, usize); MONOMIAL_COUNT] = [
+    (0, 1),
+    (0, 2),
+    (0, 3),
+    (0, 4),
+    (1, 0),
+    (1, 1),
+    (1, 2),
+    (1, 3),
+    (2, 0),
+    (2, 1),
+    (3, 0),
+    (3, 1),
+    (4, 0),
+];
+pub(super) const MONOMIAL_COUNT: usize = 13;
 
-/// One term c·θe^i·θp^j of a path polynomial, with its derivatives'
-/// coefficients i·c and j·c and the lowered powers they multiply.
-#[derive(Debug, Clone, Copy, Default)]
-struct Term {
-    elbow_power: usize,
-    forearm_power: usize,
-    coefficient: f64,
-    elbow_derivative: f64,
-    lowered_elbow_power: usize,
-    forearm_derivative: f64,
-    lowered_forearm_power: usize,
+/// The monomials of [`MONOMIALS`] and their two partial derivatives at one
+/// pose: computed once per pose and shared by all muscles.
+#[derive(Debug, Clone, Copy)]
+pub struct Pose {
+    pub(super) value: [f64; MONOMIAL_COUNT],
+    pub(super) elbow_slope: [f64; MONOMIAL_COUNT],
+    pub(super) forearm_slope: [f64; MONOMIAL_COUNT],
 }
 
-/// A polynomial path: l(θe, θp) = l_ref − Σ c_ij (θe^i θp^j − θe_ref^i θp_ref^j).
-/// The length and both moment arms come out of one pass over the terms.
-#[derive(Debug, Clone, Copy)]
+impl Pose {
+    /// The pose (elbow flexion, pronation) in rad.
+    pub fn new(elbow_angle: f64, forearm_angle: f64) -> Self {
+        let powers = |angle: f64| {
+            let mut p = [1.0; MAX_POWER + 1];
+            for k in 1..=MAX_POWER {
+                p[k] = p[k - 1] * angle;
+            }
+            p
+        };
+        let (elbow, forearm) = (powers(elbow_angle), powers(forearm_angle));
+        let mut pose = Pose {
+            value: [0.0; MONOMIAL_COUNT],
+            elbow_slope: [0.0; MONOMIAL_COUNT],
+            forearm_slope: [0.0; MONOMIAL_COUNT],
+        };
+        for (k, &(i, j)) in MONOMIALS.iter().enumerate() {
+            pose.value[k] = elbow[i] * forearm[j];
+            if i > 0 {
+                pose.elbow_slope[k] = i as f64 * elbow[i - 1] * forearm[j];
+            }
+            if j > 0 {
+                pose.forearm_slope[k] = j as f64 * elbow[i] * forearm[j - 1];
+            }
+        }
+        pose
+    }
+}
+
+/// A polynomial P(θe, θp) = Σ c_ij θe^i θp^j over [`MONOMIALS`] (m), with a
+/// coefficient for every monomial (zero where the fit has none): a fixed,
+/// branch-free sum the compiler unrolls.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PathPolynomial {
+    /// c_ij (m/rad^(i+j)) of each monomial of [`MONOMIALS`].
+    pub(super) coefficients: [f64; MONOMIAL_COUNT],
+}
+
+/// P and its partial derivatives at one pose.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PolynomialValue {
+    /// P (m).
+    pub value: f64,
+    /// ∂P/∂θe (m/rad).
+    pub elbow_slope: f64,
+    /// ∂P/∂θp (m/rad).
+    pub forearm_slope: f64,
+}
+
+impl PathPolynomial {
+    /// The polynomial of the coefficients (i, j, c_ij); panics on a
+    /// monomial outside [`MONOMIALS`] or on a repeated one.
+    pub fn new(terms: &[(i32, i32, f64)]) -> Self {
+        let mut coefficients = [0.0; MONOMIAL_COUNT];
+        let mut seen = [false; MONOMIAL_COUNT];
+        for &(i, j, c) in terms {
+            let index = MONOMIALS
+                .iter()
+                .position(|&m| m == (i as usize, j as usize))
+                .unwrap_or_else(|| panic!("no monomial θe^{i}·θp^{j} in a path polynomial"));
+            assert!(!seen[index], "θe^{i}·θp^{j} repeated in a path polynomial");
+            seen[index] = true;
+            coefficients[index] = c;
+        }
+        PathPolynomial { coefficients }
+    }
+
+    /// P, ∂P/∂θe and ∂P/∂θp at a pose.
+    pub fn at_pose(&self, pose: &Pose) -> PolynomialValue {
+        let mut sum = PolynomialValue::default();
+        for (k, &c) in self.coefficients.iter().enumerate() {
+            sum.value += c * pose.value[k];
+            sum.elbow_slope += c * pose.elbow_slope[k];
+            sum.forearm_slope += c * pose.forearm_slope[k];
+        }
+        sum
+    }
+}
+
+/// A muscle's path: l(θe, θp) = l_ref − (P(θe, θp) − P(θe_ref, θp_ref)), so
+/// the moment arms are r = −∂l/∂θ = ∂P/∂θ.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MusclePath {
-    /// l_ref + Σ c_ij θe_ref^i θp_ref^j, the constant of the length (m).
-    length_constant: f64,
-    terms: [Term; MAX_TERMS],
-    term_count: usize,
+    /// l_ref + P(θe_ref, θp_ref), the constant of the length (m).
+    pub length_constant: f64,
+    pub polynomial: PathPolynomial,
 }
 
 /// Length and moment arms of one muscle at one pose.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PathPoint {
     /// Muscle-tendon length (m).
     pub length: f64,
@@ -46,84 +137,32 @@ pub struct PathPoint {
     pub forearm_moment_arm: f64,
 }
 
-/// Length of the power tables: a power of two above MAX_POWER, so that an
-/// index masked with `POWER_MASK` needs no bounds check on the hot path.
-const POWER_SLOTS: usize = 8;
-const POWER_MASK: usize = POWER_SLOTS - 1;
-
-/// The powers 0..=4 of both joint angles at one pose, shared by all muscles.
-#[derive(Debug, Clone, Copy)]
-pub struct Pose {
-    elbow: [f64; POWER_SLOTS],
-    forearm: [f64; POWER_SLOTS],
-}
-
-impl Pose {
-    pub fn new(elbow_angle: f64, forearm_angle: f64) -> Self {
-        let powers = |angle: f64| {
-            let mut p = [0.0; POWER_SLOTS];
-            p[0] = 1.0;
-            for k in 1..=MAX_POWER {
-                p[k] = p[k - 1] * angle;
-            }
-            p
-        };
-        Pose {
-            elbow: powers(elbow_angle),
-            forearm: powers(forearm_angle),
+impl PathPoint {
+    /// The path point of a length constant and its polynomial's value.
+    pub fn from_polynomial(length_constant: f64, polynomial: &PolynomialValue) -> Self {
+        PathPoint {
+            length: length_constant - polynomial.value,
+            elbow_moment_arm: polynomial.elbow_slope,
+            forearm_moment_arm: polynomial.forearm_slope,
         }
     }
 }
 
 impl MusclePath {
     /// A path with the given length at [`REFERENCE_POSE`] and coefficients
-    /// (i, j, c_ij), i, j ≤ 4, at most 15 terms.
+    /// (i, j, c_ij) of its polynomial.
     pub fn new(length_at_reference: f64, coefficients: &[(i32, i32, f64)]) -> Self {
-        assert!(
-            coefficients.len() <= MAX_TERMS,
-            "a path has at most {MAX_TERMS} terms"
-        );
-        let mut terms = [Term::default(); MAX_TERMS];
-        for (term, &(i, j, c)) in terms.iter_mut().zip(coefficients) {
-            let (i, j) = (i as usize, j as usize);
-            assert!(i <= MAX_POWER && j <= MAX_POWER, "powers up to {MAX_POWER}");
-            *term = Term {
-                elbow_power: i,
-                forearm_power: j,
-                coefficient: c,
-                elbow_derivative: c * i as f64,
-                lowered_elbow_power: i.saturating_sub(1),
-                forearm_derivative: c * j as f64,
-                lowered_forearm_power: j.saturating_sub(1),
-            };
+        let polynomial = PathPolynomial::new(coefficients);
+        let reference = polynomial.at_pose(&Pose::new(REFERENCE_POSE.0, REFERENCE_POSE.1));
+        MusclePath {
+            length_constant: length_at_reference + reference.value,
+            polynomial,
         }
-        let mut path = MusclePath {
-            length_constant: 0.0,
-            terms,
-            term_count: coefficients.len(),
-        };
-        let reference = path.at_pose(&Pose::new(REFERENCE_POSE.0, REFERENCE_POSE.1));
-        path.length_constant = length_at_reference - reference.length;
-        path
     }
 
     /// Length and moment arms at a pose.
     pub fn at_pose(&self, pose: &Pose) -> PathPoint {
-        let (mut sum, mut elbow_moment_arm, mut forearm_moment_arm) = (0.0, 0.0, 0.0);
-        for t in &self.terms[..self.term_count] {
-            let elbow = pose.elbow[t.elbow_power & POWER_MASK];
-            let forearm = pose.forearm[t.forearm_power & POWER_MASK];
-            sum += t.coefficient * elbow * forearm;
-            elbow_moment_arm +=
-                t.elbow_derivative * pose.elbow[t.lowered_elbow_power & POWER_MASK] * forearm;
-            forearm_moment_arm +=
-                t.forearm_derivative * elbow * pose.forearm[t.lowered_forearm_power & POWER_MASK];
-        }
-        PathPoint {
-            length: self.length_constant - sum,
-            elbow_moment_arm,
-            forearm_moment_arm,
-        }
+        PathPoint::from_polynomial(self.length_constant, &self.polynomial.at_pose(pose))
     }
 
     /// Length and moment arms at the pose (elbow flexion, pronation) in rad.

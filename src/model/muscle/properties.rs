@@ -30,8 +30,43 @@ pub struct MuscleProperties {
     pub cos_pennation: f64,
     /// Maximum contraction velocity (m/s).
     pub max_contraction_velocity: f64,
+    /// 1/(l_opt·cos α): normalised fibre length per metre of path beyond the
+    /// tendon slack (1/m), so a force evaluation needs no division.
+    pub normalized_length_per_path_length: f64,
+    /// 1/(v_max·cos α): normalised fibre velocity per m/s of path (s/m).
+    pub normalized_velocity_per_path_velocity: f64,
     /// Muscle-tendon path over both joints.
     pub path: MusclePath,
+}
+
+impl MuscleProperties {
+    /// A muscle of the given F_max (N), l_opt (m), tendon slack (m),
+    /// pennation (rad) and path, with v_max from
+    /// [`MAX_CONTRACTION_VELOCITY_IN_OPTIMAL_LENGTHS`] and the derived factors.
+    pub fn new(
+        id: MuscleId,
+        max_isometric_force: f64,
+        optimal_fiber_length: f64,
+        tendon_slack_length: f64,
+        pennation_angle: f64,
+        path: MusclePath,
+    ) -> Self {
+        let cos_pennation = pennation_angle.cos();
+        let max_contraction_velocity =
+            MAX_CONTRACTION_VELOCITY_IN_OPTIMAL_LENGTHS * optimal_fiber_length;
+        MuscleProperties {
+            id,
+            max_isometric_force,
+            optimal_fiber_length,
+            tendon_slack_length,
+            pennation_angle,
+            cos_pennation,
+            max_contraction_velocity,
+            normalized_length_per_path_length: 1.0 / (optimal_fiber_length * cos_pennation),
+            normalized_velocity_per_path_velocity: 1.0 / (max_contraction_velocity * cos_pennation),
+            path,
+        }
+    }
 }
 
 /// One row of the table: name, F_max (N), l_opt (m), tendon slack (m),
@@ -110,15 +145,15 @@ const TABLE: [Row; MUSCLE_COUNT] = [
 /// The nine muscles' properties, in [`MuscleId::ALL`] order.
 pub fn muscles() -> [MuscleProperties; MUSCLE_COUNT] {
     TABLE.map(
-        |(id, f_max, l_opt, l_slack, pennation_deg, l_ref, coefficients)| MuscleProperties {
-            id,
-            max_isometric_force: f_max,
-            optimal_fiber_length: l_opt,
-            tendon_slack_length: l_slack,
-            pennation_angle: pennation_deg.to_radians(),
-            cos_pennation: pennation_deg.to_radians().cos(),
-            max_contraction_velocity: MAX_CONTRACTION_VELOCITY_IN_OPTIMAL_LENGTHS * l_opt,
-            path: MusclePath::new(l_ref, coefficients),
+        |(id, f_max, l_opt, l_slack, pennation_deg, l_ref, coefficients)| {
+            MuscleProperties::new(
+                id,
+                f_max,
+                l_opt,
+                l_slack,
+                pennation_deg.to_radians(),
+                MusclePath::new(l_ref, coefficients),
+            )
         },
     )
 }
