@@ -10,6 +10,10 @@ pub const ELBOW_RANGE: (f64, f64) = (0.0, 2.5);
 /// supination 80–82° (Boone & Azen 1979; AAOS), anatomy.md.
 pub const PRONATION_RANGE: (f64, f64) = (-1.4, 1.4);
 
+/// Decay lengths inside the range beyond which an end stop's exponential
+/// (< e^−36 ≈ 2.3e-16) is taken as 0.
+pub const NEGLIGIBLE_DECAY_LENGTHS: f64 = 36.0;
+
 /// Passive properties of one joint.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PassiveJoint {
@@ -62,13 +66,21 @@ impl PassiveJoint {
     /// e^((θ − max)/δ), capped at e^50 so that no load makes them infinite.
     fn end_stop_exponentials(&self, angle: f64) -> (f64, f64) {
         (
-            ((self.range.0 - angle) / self.end_stop_decay)
-                .min(50.0)
-                .exp(),
-            ((angle - self.range.1) / self.end_stop_decay)
-                .min(50.0)
-                .exp(),
+            self.end_stop_exponential(self.range.0 - angle),
+            self.end_stop_exponential(angle - self.range.1),
         )
+    }
+
+    /// e^(depth/δ) for a depth (rad) beyond a limit (negative inside the
+    /// range), capped at e^50; exactly 0 deeper inside the range than
+    /// [`NEGLIGIBLE_DECAY_LENGTHS`], where it is below double precision of the
+    /// limit's own moment, so the usual case needs no `exp`.
+    fn end_stop_exponential(&self, depth: f64) -> f64 {
+        if depth < -NEGLIGIBLE_DECAY_LENGTHS * self.end_stop_decay {
+            0.0
+        } else {
+            (depth / self.end_stop_decay).min(50.0).exp()
+        }
     }
 
     /// End-stop moment at an angle (N·m): pushes back into the range. Smooth
