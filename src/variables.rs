@@ -7,7 +7,9 @@
 use std::sync::OnceLock;
 
 use crate::model::parameters::ranges;
-use crate::model::{inputs, ControllerMode, Inputs, MuscleId, Outputs, Parameters, MUSCLE_COUNT};
+use crate::model::{
+    inputs, ControllerMode, Inputs, MuscleId, Outputs, Parameters, State, MUSCLE_COUNT,
+};
 
 /// FMI 2.0 causality.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -30,6 +32,9 @@ pub enum RealAccess {
     Parameter(fn(&Parameters) -> f64, fn(&mut Parameters, f64)),
     Input(fn(&Inputs) -> f64, fn(&mut Inputs, f64)),
     Output(fn(&Outputs) -> f64),
+    /// An output that is a component of the state (an angle or velocity):
+    /// read without evaluating the model's rates.
+    StateOutput(fn(&State) -> f64),
     /// One muscle's entry of a per-muscle output array.
     MuscleOutput(fn(&Outputs) -> &[f64; MUSCLE_COUNT], usize),
 }
@@ -331,30 +336,30 @@ fn build() -> Vec<Variable> {
     );
 
     // ---- Outputs ----
-    use RealAccess::{MuscleOutput, Output};
+    use RealAccess::{MuscleOutput, Output, StateOutput};
     t.output(
         "elbow.angle",
         "rad",
         "Elbow flexion angle (0 = full extension)",
-        Output(|o| o.elbow_angle),
+        StateOutput(|s| s.elbow_angle),
     );
     t.output(
         "elbow.velocity",
         "rad/s",
         "Elbow flexion velocity",
-        Output(|o| o.elbow_velocity),
+        StateOutput(|s| s.elbow_velocity),
     );
     t.output(
         "forearm.angle",
         "rad",
         "Pronation angle (+ pronation, - supination)",
-        Output(|o| o.forearm_angle),
+        StateOutput(|s| s.forearm_angle),
     );
     t.output(
         "forearm.velocity",
         "rad/s",
         "Pronation velocity",
-        Output(|o| o.forearm_velocity),
+        StateOutput(|s| s.forearm_velocity),
     );
     for muscle in MuscleId::ALL {
         let k = muscle.index();

@@ -1,16 +1,20 @@
 //! The declared direct feedthrough matches the model: perturbing an input
 //! changes, without a step, exactly the outputs declared to depend on it.
 
-use activearm::model::{Arm, Inputs, Outputs, Parameters};
+use activearm::model::{Arm, Inputs, Outputs, Parameters, State};
 use activearm::variables::{variables, Causality, Kind, RealAccess, Variable};
 use model_description::dependencies::direct_inputs;
 
-fn output_value(v: &Variable, outputs: &Outputs) -> f64 {
+fn output_value(v: &Variable, (outputs, state): (&Outputs, &State)) -> f64 {
     match v.kind {
         Kind::Real {
             access: RealAccess::Output(get),
             ..
         } => get(outputs),
+        Kind::Real {
+            access: RealAccess::StateOutput(get),
+            ..
+        } => get(state),
         Kind::Real {
             access: RealAccess::MuscleOutput(get, k),
             ..
@@ -53,14 +57,15 @@ fn check(parameters: Parameters, declared_must_show: bool) {
         .filter(|v| v.causality == Causality::Input)
     {
         let mut arm = moving_arm(parameters.clone());
-        let before = *arm.outputs();
+        let before = (*arm.outputs(), *arm.state());
         let mut inputs = *arm.inputs();
         let value = inputs_value(input, &inputs) + 1e-3;
         input_setter(input)(&mut inputs, value);
         arm.set_inputs(inputs).unwrap();
-        let after = *arm.outputs();
+        let after = (*arm.outputs(), *arm.state());
         for output in &outputs {
-            let changed = output_value(output, &before) != output_value(output, &after);
+            let changed = output_value(output, (&before.0, &before.1))
+                != output_value(output, (&after.0, &after.1));
             let declared = direct_inputs(output).contains(&input.name.as_str());
             if changed {
                 assert!(

@@ -110,6 +110,7 @@ impl Instance {
                 RealAccess::Parameter(get, _) => get(&self.parameters),
                 RealAccess::Input(get, _) => get(&self.inputs),
                 RealAccess::Output(get) => get(self.arm()?.outputs()),
+                RealAccess::StateOutput(get) => get(self.arm()?.state()),
                 RealAccess::MuscleOutput(get, k) => get(self.arm()?.outputs())[k],
             };
         }
@@ -155,7 +156,9 @@ impl Instance {
             match access {
                 RealAccess::Parameter(_, set) => set(&mut pending.parameters, value),
                 RealAccess::Input(_, set) => set(&mut pending.inputs, value),
-                RealAccess::Output(_) | RealAccess::MuscleOutput(..) => {
+                RealAccess::Output(_)
+                | RealAccess::StateOutput(_)
+                | RealAccess::MuscleOutput(..) => {
                     return Err(format!("{} is an output and cannot be set", v.name))
                 }
             }

@@ -1,5 +1,7 @@
 //! The simulated arm: parameters, inputs and state, and how they advance.
 
+use std::cell::OnceCell;
+
 use serde::{Deserialize, Serialize};
 
 use super::activation::{activation_rate, delay_rates, excitation_for, DELAY_STAGES};
@@ -85,7 +87,9 @@ pub struct Arm {
     anchor_time: f64,
     /// Human mode's movement plans for (elbow, pronation).
     plans: [MovementPlan; 2],
-    outputs: Outputs,
+    /// The outputs at (`time`, `state`), computed on first request after a
+    /// change (a host that reads only the angles never pays for them).
+    outputs: OnceCell<Outputs>,
 }
 
 impl Arm {
@@ -111,7 +115,7 @@ impl Arm {
             anchor_state: State::zero(),
             anchor_time: start_time,
             plans,
-            outputs: Outputs::default(),
+            outputs: OnceCell::new(),
         };
         arm.state.elbow_angle = arm.parameters.elbow_angle_start;
         arm.state.forearm_angle = arm.parameters.forearm_angle_start;
@@ -131,7 +135,7 @@ impl Arm {
 
     /// Rejects a set-up whose state or outputs are not finite.
     fn check_finite(&self) -> Result<(), SetupError> {
-        if self.state.is_finite() && self.anchor_state.is_finite() && self.outputs.is_finite() {
+        if self.state.is_finite() && self.anchor_state.is_finite() && self.outputs().is_finite() {
             Ok(())
         } else {
             Err(SetupError::NonFiniteState)
@@ -257,8 +261,13 @@ impl Arm {
         self.time
     }
 
+    /// The outputs at the current time and state.
     pub fn outputs(&self) -> &Outputs {
-        &self.outputs
+        self.outputs.get_or_init(|| {
+            let mut report = Outputs::default();
+            self.rates(self.time, &self.state, Some(&mut report));
+            report
+        })
     }
 
     /// Advances by `h` seconds with the inputs held constant, in internal RK4
@@ -435,10 +444,9 @@ impl Arm {
         excitation
     }
 
+    /// Marks the outputs for recomputation after a change of time, state or inputs.
     fn refresh_outputs(&mut self) {
-        let mut report = Outputs::default();
-        self.rates(self.time, &self.state, Some(&mut report));
-        self.outputs = report;
+        self.outputs = OnceCell::new();
     }
 
     /// Rates of change of the whole state at `time`; with `report`, also

@@ -31,7 +31,8 @@ pub fn passive_force_length(normalized_fiber_length: f64) -> f64 {
     if strain <= 0.0 {
         0.0
     } else {
-        ((PASSIVE_SHAPE / PASSIVE_STRAIN_AT_MAX_FORCE) * strain).exp_m1() * (1.0 / PASSIVE_NORMALIZER)
+        ((PASSIVE_SHAPE / PASSIVE_STRAIN_AT_MAX_FORCE) * strain).exp_m1()
+            * (1.0 / PASSIVE_NORMALIZER)
     }
 }
 

@@ -12,7 +12,7 @@ const MAX_POWER: usize = 4;
 /// Powers (i, j) of the monomials θe^i·θp^j a path polynomial may use:
 /// i + j ≤ 4 with i ≤ 1 or j ≤ 1 (the fit's basis, tools/fit_muscle_paths.py);
 /// the constant term is the length's own.
-const MONOMIALS: [(usize, usize); MONOMIAL_COUNT] = [
+pub(super) const MONOMIALS: [(usize, usize); MONOMIAL_COUNT] = [
     (0, 1),
     (0, 2),
     (0, 3),
@@ -110,8 +110,13 @@ impl PathPolynomial {
         let mut sum = PolynomialValue::default();
         for (k, &c) in self.coefficients.iter().enumerate() {
             sum.value += c * pose.value[k];
-            sum.elbow_slope += c * pose.elbow_slope[k];
-            sum.forearm_slope += c * pose.forearm_slope[k];
+            // A monomial without θe (θp) has no slope in it: skipped, not added as 0.
+            if MONOMIALS[k].0 > 0 {
+                sum.elbow_slope += c * pose.elbow_slope[k];
+            }
+            if MONOMIALS[k].1 > 0 {
+                sum.forearm_slope += c * pose.forearm_slope[k];
+            }
         }
         sum
     }

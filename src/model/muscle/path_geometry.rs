@@ -4,7 +4,7 @@
 //! The sums run in the same order as [`PathPolynomial::at_pose`], so every
 //! muscle's result equals its own `path.at_pose` bit for bit.
 
-use super::path::{PathPoint, Pose, MONOMIAL_COUNT};
+use super::path::{PathPoint, Pose, MONOMIALS, MONOMIAL_COUNT};
 use super::{MuscleProperties, MUSCLE_COUNT};
 
 #[cfg(doc)]
@@ -34,10 +34,19 @@ impl PathGeometry {
         let mut elbow_slope = [0.0; MUSCLE_COUNT];
         let mut forearm_slope = [0.0; MUSCLE_COUNT];
         for (k, row) in self.coefficients.iter().enumerate() {
+            let (elbow_power, forearm_power) = MONOMIALS[k];
             for m in 0..MUSCLE_COUNT {
                 value[m] += row[m] * pose.value[k];
-                elbow_slope[m] += row[m] * pose.elbow_slope[k];
-                forearm_slope[m] += row[m] * pose.forearm_slope[k];
+            }
+            if elbow_power > 0 {
+                for m in 0..MUSCLE_COUNT {
+                    elbow_slope[m] += row[m] * pose.elbow_slope[k];
+                }
+            }
+            if forearm_power > 0 {
+                for m in 0..MUSCLE_COUNT {
+                    forearm_slope[m] += row[m] * pose.forearm_slope[k];
+                }
             }
         }
         std::array::from_fn(|m| PathPoint {
