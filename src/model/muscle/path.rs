@@ -49,21 +49,19 @@ impl Pose {
             p
         };
         let (elbow, forearm) = (powers(elbow_angle), powers(forearm_angle));
-        let mut pose = Pose {
-            value: [0.0; MONOMIAL_COUNT],
-            elbow_slope: [0.0; MONOMIAL_COUNT],
-            forearm_slope: [0.0; MONOMIAL_COUNT],
+        // d(θ^n)/dθ = n·θ^(n−1), and 0 for n = 0.
+        let slope = |powers: &[f64; MAX_POWER + 1], n: usize| {
+            if n == 0 {
+                0.0
+            } else {
+                n as f64 * powers[n - 1]
+            }
         };
-        for (k, &(i, j)) in MONOMIALS.iter().enumerate() {
-            pose.value[k] = elbow[i] * forearm[j];
-            if i > 0 {
-                pose.elbow_slope[k] = i as f64 * elbow[i - 1] * forearm[j];
-            }
-            if j > 0 {
-                pose.forearm_slope[k] = j as f64 * elbow[i] * forearm[j - 1];
-            }
+        Pose {
+            value: MONOMIALS.map(|(i, j)| elbow[i] * forearm[j]),
+            elbow_slope: MONOMIALS.map(|(i, j)| slope(&elbow, i) * forearm[j]),
+            forearm_slope: MONOMIALS.map(|(i, j)| elbow[i] * slope(&forearm, j)),
         }
-        pose
     }
 }
 
