@@ -17,7 +17,7 @@ use super::muscle::{muscle_force, muscles, MuscleProperties, PathGeometry, Pose,
 use super::outputs::Outputs;
 use super::parameters::{ControllerMode, Parameters};
 use super::segments::SegmentInertia;
-use super::state::State;
+use super::state::{LiveParts, State};
 
 /// Half-width of the central difference that gives the rate of the
 /// feedforward's active state (s).
@@ -321,6 +321,11 @@ impl Arm {
     fn integrate(&self, time: f64, state: &State, dt: f64) -> State {
         let substeps = self.stiff_substeps(state, dt);
         let h = dt / substeps as f64;
+        let p = &self.parameters;
+        let live = LiveParts {
+            active_state: p.activation_dynamics_enabled,
+            delayed_excitation: p.neural_delay > 0.0,
+        };
         let mut state = *state;
         for k in 0..substeps {
             state = rk4_step(
@@ -328,6 +333,7 @@ impl Arm {
                 time + k as f64 * h,
                 &state,
                 h,
+                live,
             );
         }
         state

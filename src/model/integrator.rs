@@ -1,17 +1,25 @@
 //! The fixed-step classical Runge–Kutta method (RK4) used on the global step grid.
 
-use super::state::State;
+use super::state::{LiveParts, State};
 
-/// One RK4 step of size `h` from (`time`, `state`) for the rate function `rate`.
-pub fn rk4_step(rate: impl Fn(f64, &State) -> State, time: f64, state: &State, h: f64) -> State {
+/// One RK4 step of size `h` from (`time`, `state`) for the rate function
+/// `rate`, advancing the `live` parts of the state.
+pub fn rk4_step(
+    rate: impl Fn(f64, &State) -> State,
+    time: f64,
+    state: &State,
+    h: f64,
+    live: LiveParts,
+) -> State {
     let k1 = rate(time, state);
-    let k2 = rate(time + 0.5 * h, &state.add_scaled(&k1, 0.5 * h));
-    let k3 = rate(time + 0.5 * h, &state.add_scaled(&k2, 0.5 * h));
-    let k4 = rate(time + h, &state.add_scaled(&k3, h));
-    let mut next = state.add_scaled(&k1, h / 6.0);
-    next = next.add_scaled(&k2, h / 3.0);
-    next = next.add_scaled(&k3, h / 3.0);
-    next.add_scaled(&k4, h / 6.0)
+    let k2 = rate(time + 0.5 * h, &state.add_scaled(&k1, 0.5 * h, live));
+    let k3 = rate(time + 0.5 * h, &state.add_scaled(&k2, 0.5 * h, live));
+    let k4 = rate(time + h, &state.add_scaled(&k3, h, live));
+    let mut next = state.add_scaled(&k1, h / 6.0, live);
+    next.accumulate(&k2, h / 3.0, live);
+    next.accumulate(&k3, h / 3.0, live);
+    next.accumulate(&k4, h / 6.0, live);
+    next
 }
 
 /// The end of the next internal step from `time` towards `end`, on the grid

@@ -14,6 +14,19 @@ pub const PRONATION_RANGE: (f64, f64) = (-1.4, 1.4);
 /// (< e^−36 ≈ 2.3e-16) is taken as 0.
 pub const NEGLIGIBLE_DECAY_LENGTHS: f64 = 36.0;
 
+/// |x| beyond which tanh(x) rounds to ±1 in double precision
+/// (1 − tanh 20 ≈ 8.5e-18, below half an ulp of 1).
+const TANH_SATURATION: f64 = 20.0;
+
+/// tanh(x), without the libm call where it is exactly ±1 (a moving joint).
+fn saturating_tanh(x: f64) -> f64 {
+    if x.abs() >= TANH_SATURATION {
+        x.signum()
+    } else {
+        x.tanh()
+    }
+}
+
 /// Passive properties of one joint.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PassiveJoint {
@@ -105,11 +118,27 @@ impl PassiveJoint {
 
     /// Damping and friction moment at an angular velocity (N·m).
     pub fn dissipation(&self, velocity: f64) -> f64 {
-        -self.damping * velocity - self.friction_moment * (velocity / self.friction_velocity).tanh()
+        -self.damping * velocity
+            - self.friction_moment * saturating_tanh(velocity / self.friction_velocity)
     }
 
     /// Total passive moment (N·m).
     pub fn moment(&self, angle: f64, velocity: f64) -> f64 {
         self.end_stop(angle) + self.dissipation(velocity)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tanh_is_exactly_one_from_the_saturation_on() {
+        for x in [TANH_SATURATION, TANH_SATURATION + 1e-9, 25.0, 1e3] {
+            assert_eq!(x.tanh(), 1.0);
+            assert_eq!(saturating_tanh(x), x.tanh());
+            assert_eq!(saturating_tanh(-x), (-x).tanh());
+        }
+        assert!(saturating_tanh(0.5) == 0.5f64.tanh());
     }
 }

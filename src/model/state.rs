@@ -30,9 +30,29 @@ pub struct State {
     pub delayed_excitation: [[f64; MUSCLE_COUNT]; DELAY_STAGES],
 }
 
+/// Which optional parts of the state evolve. A part that does not (its
+/// dynamics switched off) has rate 0 and keeps its value, so the integrator
+/// skips it: the paper's default evolves 8 of the 53 components.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LiveParts {
+    /// `active_state` (activation dynamics on).
+    pub active_state: bool,
+    /// `delayed_excitation` (a neural delay).
+    pub delayed_excitation: bool,
+}
+
+impl LiveParts {
+    /// Every part.
+    pub const ALL: LiveParts = LiveParts {
+        active_state: true,
+        delayed_excitation: true,
+    };
+}
+
 impl State {
-    /// Applies `f` to each pair of corresponding components of `self` and `other`.
-    fn zip_with(&mut self, other: &State, mut f: impl FnMut(&mut f64, f64)) {
+    /// Applies `f` to each pair of corresponding components of `self` and
+    /// `other` in the `live` parts.
+    fn zip_with(&mut self, other: &State, live: LiveParts, mut f: impl FnMut(&mut f64, f64)) {
         f(&mut self.elbow_angle, other.elbow_angle);
         f(&mut self.elbow_velocity, other.elbow_velocity);
         f(&mut self.forearm_angle, other.forearm_angle);
@@ -47,32 +67,41 @@ impl State {
             &mut self.forearm_filtered_error,
             other.forearm_filtered_error,
         );
-        for (a, b) in self.active_state.iter_mut().zip(other.active_state) {
-            f(a, b);
-        }
-        for (stage, other_stage) in self
-            .delayed_excitation
-            .iter_mut()
-            .zip(other.delayed_excitation)
-        {
-            for (a, b) in stage.iter_mut().zip(other_stage) {
+        if live.active_state {
+            for (a, b) in self.active_state.iter_mut().zip(other.active_state) {
                 f(a, b);
+            }
+        }
+        if live.delayed_excitation {
+            for (stage, other_stage) in self
+                .delayed_excitation
+                .iter_mut()
+                .zip(other.delayed_excitation)
+            {
+                for (a, b) in stage.iter_mut().zip(other_stage) {
+                    f(a, b);
+                }
             }
         }
     }
 
-    /// `self + h·rate`.
-    pub fn add_scaled(&self, rate: &State, h: f64) -> State {
+    /// `self + h·rate` in the `live` parts; the others are copied.
+    pub fn add_scaled(&self, rate: &State, h: f64, live: LiveParts) -> State {
         let mut sum = *self;
-        sum.zip_with(rate, |a, r| *a += h * r);
+        sum.accumulate(rate, h, live);
         sum
+    }
+
+    /// `self += h·rate` in the `live` parts.
+    pub fn accumulate(&mut self, rate: &State, h: f64, live: LiveParts) {
+        self.zip_with(rate, live, |a, r| *a += h * r);
     }
 
     /// True when every component is finite.
     pub fn is_finite(&self) -> bool {
         let mut copy = *self;
         let mut finite = true;
-        copy.zip_with(self, |_, v| finite &= v.is_finite());
+        copy.zip_with(self, LiveParts::ALL, |_, v| finite &= v.is_finite());
         finite
     }
 
