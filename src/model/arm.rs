@@ -128,7 +128,7 @@ impl Arm {
         arm.state.active_state = report.excitation;
         arm.state.delayed_excitation = [report.excitation; DELAY_STAGES];
         arm.anchor_state = arm.state;
-        arm.refresh_outputs();
+        arm.invalidate_outputs();
         arm.check_finite()?;
         Ok(arm)
     }
@@ -166,7 +166,7 @@ impl Arm {
             return Err(SetupError::InvalidPlan);
         }
         arm.plans = snapshot.plans;
-        arm.refresh_outputs();
+        arm.invalidate_outputs();
         arm.check_finite()?;
         Ok(arm)
     }
@@ -213,7 +213,7 @@ impl Arm {
             self.anchor_time = self.time;
             self.inputs = inputs;
             self.replan();
-            self.refresh_outputs();
+            self.invalidate_outputs();
         }
         Ok(())
     }
@@ -253,7 +253,7 @@ impl Arm {
         self.state = state;
         self.anchor_state = state;
         self.anchor_time = self.time;
-        self.refresh_outputs();
+        self.invalidate_outputs();
         Ok(())
     }
 
@@ -309,7 +309,7 @@ impl Arm {
         self.time = end;
         self.anchor_time = anchor_time;
         self.anchor_state = anchor_state;
-        self.refresh_outputs();
+        self.invalidate_outputs();
         Ok(())
     }
 
@@ -451,7 +451,7 @@ impl Arm {
     }
 
     /// Marks the outputs for recomputation after a change of time, state or inputs.
-    fn refresh_outputs(&mut self) {
+    fn invalidate_outputs(&mut self) {
         self.outputs = OnceCell::new();
     }
 

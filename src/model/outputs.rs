@@ -1,4 +1,4 @@
-//! What the model reports after each step.
+//! What the model reports at the current time (computed on request).
 
 use serde::{Deserialize, Serialize};
 
