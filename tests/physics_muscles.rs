@@ -6,7 +6,7 @@ use std::f64::consts::FRAC_PI_2;
 use activearm::model::controller::MUSCLE_ROLES;
 use activearm::model::joint::{ELBOW_RANGE, PRONATION_RANGE};
 use activearm::model::muscle::{
-    muscle_force, muscles, MuscleId, MuscleProperties, PathGeometry, Pose,
+    muscle_force, muscles, MuscleId, MusclePath, MuscleProperties, PathGeometry, Pose,
 };
 
 /// A deterministic spread of poses over the full range of motion.
@@ -55,18 +55,41 @@ fn moment_arms_are_minus_the_length_gradient() {
     }
 }
 
-#[test]
-fn all_paths_at_once_equal_each_muscles_own_path() {
-    // The hot path evaluates the nine paths together; it must be the same
-    // function as each muscle's path, bit for bit.
-    let set = muscles();
-    let geometry = PathGeometry::new(&set);
+/// The nine paths evaluated together equal each muscle's own path, bit for bit.
+fn assert_geometry_matches(set: &[MuscleProperties; 9]) {
+    let geometry = PathGeometry::new(set);
     for (elbow, forearm) in sampled_poses(200) {
         let together = geometry.at_pose(&Pose::new(elbow, forearm));
         for (muscle, at) in set.iter().zip(together) {
             assert_eq!(at, muscle.path.at(elbow, forearm), "{:?}", muscle.id);
         }
     }
+}
+
+#[test]
+fn all_paths_at_once_equal_each_muscles_own_path() {
+    // The hot path evaluates the nine paths together, each shared polynomial
+    // once: the biceps heads share one fit, TRIlat and TRImed another.
+    let set = muscles();
+    assert_eq!(PathGeometry::new(&set).polynomial_count(), 7);
+    assert_geometry_matches(&set);
+    // Nine distinct polynomials (the wide evaluation) match too.
+    let mut distinct = set;
+    for (k, muscle) in distinct.iter_mut().enumerate() {
+        let reference = muscle.path.at(FRAC_PI_2, 0.0).length;
+        let scale = 1.0 + 0.01 * k as f64;
+        muscle.path = MusclePath::new(
+            reference,
+            &[
+                (1, 0, -0.02 * scale),
+                (0, 1, 0.01 * scale),
+                (1, 1, 0.003 * scale),
+                (4, 0, 1e-4),
+            ],
+        );
+    }
+    assert_eq!(PathGeometry::new(&distinct).polynomial_count(), 9);
+    assert_geometry_matches(&distinct);
 }
 
 #[test]
