@@ -172,23 +172,23 @@ fn mjcf(joint_friction: bool) -> String {
     let mut actuators = String::new();
     for (m, muscle) in physics.muscles.iter().enumerate() {
         let name = MuscleId::ALL[m].name();
-        let path = muscle.path.at(FRAC_PI_2, 0.0);
+        let path = muscle.path().at(FRAC_PI_2, 0.0);
         // MuJoCo: tendon length = Σ coef·q, moment arm = −∂length/∂q.
         let (ce, cp) = (-path.elbow_moment_arm, -path.forearm_moment_arm);
         writeln!(w, "    <fixed name=\"{name}\"><joint joint=\"elbow\" coef=\"{ce}\"/><joint joint=\"pronation\" coef=\"{cp}\"/></fixed>").unwrap();
         // Map MuJoCo's normalised length range0 + (L − lr0)/L0 onto this
         // model's normalised fibre length at elbow 90°: L0 = l_opt·cos α.
-        let cos_pennation = muscle.pennation_angle.cos();
-        let l0 = muscle.optimal_fiber_length * cos_pennation;
-        let normalized_90 = (path.length - muscle.tendon_slack_length)
+        let cos_pennation = muscle.pennation_angle().cos();
+        let l0 = muscle.optimal_fiber_length() * cos_pennation;
+        let normalized_90 = (path.length - muscle.tendon_slack_length())
             / cos_pennation
-            / muscle.optimal_fiber_length;
+            / muscle.optimal_fiber_length();
         let tendon_90 = ce * FRAC_PI_2;
         let (range0, range1) = (0.5, 1.6);
         let lr0 = tendon_90 - (normalized_90 - range0) * l0;
         let lr1 = lr0 + (range1 - range0) * l0;
-        let force = muscle.max_isometric_force * p.muscle_strength_scale * cos_pennation;
-        let vmax = muscle.max_contraction_velocity / muscle.optimal_fiber_length;
+        let force = muscle.max_isometric_force() * p.muscle_strength_scale * cos_pennation;
+        let vmax = muscle.max_contraction_velocity() / muscle.optimal_fiber_length();
         // gainprm/biasprm: range0 range1 force scale lmin lmax vmax fpmax fvmax.
         let prm = format!("{range0} {range1} {force} 200 0.5 1.6 {vmax} 1.0 1.5");
         writeln!(actuators, "    <general name=\"{name}\" tendon=\"{name}\" dyntype=\"none\" gaintype=\"muscle\" biastype=\"muscle\" gainprm=\"{prm}\" biasprm=\"{prm}\" lengthrange=\"{lr0} {lr1}\" ctrlrange=\"0 1\"/>").unwrap();

@@ -101,7 +101,8 @@ fn vr(name: &str) -> fmi2ValueReference {
 
 /// The fast flexion (target 0.2 → 1.8 rad at 0.1 s, back to 0.2 rad within
 /// 0.05 rad of 1.8 rad), stepped at `h`; counts the allocations of every
-/// fmi2DoStep after the first (and a first fmi2GetReal) and of the fmi2SetReal/fmi2GetReal between,
+/// fmi2DoStep after the first (and a first fmi2GetReal) and of the
+/// fmi2SetReal/fmi2GetReal between (state outputs and computed ones),
 /// with debug logging off (logged calls are formatted, by design).
 fn fast_flexion_allocations(h: f64, steps: usize) -> (usize, usize) {
     let functions = callbacks();
@@ -119,6 +120,13 @@ fn fast_flexion_allocations(h: f64, steps: usize) -> (usize, usize) {
     };
     assert!(!c.is_null());
     let (target, angle) = (vr("elbow.target"), vr("elbow.angle"));
+    // Outputs computed on request (not read from the state): their
+    // evaluation happens in fmi2GetReal and must not allocate either.
+    let computed = [
+        vr("force.BIClong"),
+        vr("activation.TRIlong"),
+        vr("controller.elbow.output"),
+    ];
     unsafe {
         assert_eq!(
             fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
@@ -140,6 +148,12 @@ fn fast_flexion_allocations(h: f64, steps: usize) -> (usize, usize) {
         between += allocations_in(|| unsafe {
             let mut value = 0.0;
             assert_eq!(fmi2GetReal(c, &angle, 1, &mut value), fmi2Status::fmi2OK);
+            let mut values = [0.0; 3];
+            assert_eq!(
+                fmi2GetReal(c, computed.as_ptr(), 3, values.as_mut_ptr()),
+                fmi2Status::fmi2OK
+            );
+            assert!(values.iter().all(|v| v.is_finite()));
             if t >= 0.1 - 1e-12 && !returned {
                 specified = 1.8;
                 if (value - 1.8).abs() <= 0.05 {

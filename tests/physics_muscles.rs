@@ -30,24 +30,24 @@ fn moment_arms_are_minus_the_length_gradient() {
     let h = 1e-6;
     for muscle in muscles() {
         for (elbow, forearm) in sampled_poses(100) {
-            let at = muscle.path.at(elbow, forearm);
-            let d_elbow = (muscle.path.at(elbow + h, forearm).length
-                - muscle.path.at(elbow - h, forearm).length)
+            let at = muscle.path().at(elbow, forearm);
+            let d_elbow = (muscle.path().at(elbow + h, forearm).length
+                - muscle.path().at(elbow - h, forearm).length)
                 / (2.0 * h);
-            let d_forearm = (muscle.path.at(elbow, forearm + h).length
-                - muscle.path.at(elbow, forearm - h).length)
+            let d_forearm = (muscle.path().at(elbow, forearm + h).length
+                - muscle.path().at(elbow, forearm - h).length)
                 / (2.0 * h);
             assert!(
                 (at.elbow_moment_arm + d_elbow).abs() < 1e-6,
                 "{:?} elbow at ({elbow}, {forearm}): r {} vs -dl {}",
-                muscle.id,
+                muscle.id(),
                 at.elbow_moment_arm,
                 -d_elbow
             );
             assert!(
                 (at.forearm_moment_arm + d_forearm).abs() < 1e-6,
                 "{:?} pronation at ({elbow}, {forearm}): r {} vs -dl {}",
-                muscle.id,
+                muscle.id(),
                 at.forearm_moment_arm,
                 -d_forearm
             );
@@ -61,7 +61,7 @@ fn assert_geometry_matches(set: &[MuscleProperties; 9]) {
     for (elbow, forearm) in sampled_poses(200) {
         let together = geometry.at_pose(&Pose::new(elbow, forearm));
         for (muscle, at) in set.iter().zip(together) {
-            assert_eq!(at, muscle.path.at(elbow, forearm), "{:?}", muscle.id);
+            assert_eq!(at, muscle.path().at(elbow, forearm), "{:?}", muscle.id());
         }
     }
 }
@@ -76,9 +76,9 @@ fn all_paths_at_once_equal_each_muscles_own_path() {
     // Nine distinct polynomials (the wide evaluation) match too.
     let mut distinct = set;
     for (k, muscle) in distinct.iter_mut().enumerate() {
-        let reference = muscle.path.at(FRAC_PI_2, 0.0).length;
+        let reference = muscle.path().at(FRAC_PI_2, 0.0).length;
         let scale = 1.0 + 0.01 * k as f64;
-        muscle.path = MusclePath::new(
+        let path = MusclePath::new(
             reference,
             &[
                 (1, 0, -0.02 * scale),
@@ -86,6 +86,14 @@ fn all_paths_at_once_equal_each_muscles_own_path() {
                 (1, 1, 0.003 * scale),
                 (4, 0, 1e-4),
             ],
+        );
+        *muscle = MuscleProperties::new(
+            muscle.id(),
+            muscle.max_isometric_force(),
+            muscle.optimal_fiber_length(),
+            muscle.tendon_slack_length(),
+            muscle.pennation_angle(),
+            path,
         );
     }
     assert_eq!(PathGeometry::new(&distinct).polynomial_count(), 9);
@@ -97,11 +105,11 @@ fn path_lengths_match_mobl_at_the_reference_pose() {
     // MoBL-ARMS 4.1 lengths at elbow 90°, pronation 0 (anatomy.md), in mm.
     let mobl = [387.2, 306.1, 312.2, 201.2, 188.8, 122.4, 262.2, 140.8, 64.1];
     for (muscle, length_mm) in muscles().iter().zip(mobl) {
-        let length = muscle.path.at(FRAC_PI_2, 0.0).length;
+        let length = muscle.path().at(FRAC_PI_2, 0.0).length;
         assert!(
             (length * 1000.0 - length_mm).abs() < 1e-9,
             "{:?}: {length}",
-            muscle.id
+            muscle.id()
         );
     }
 }
@@ -137,7 +145,7 @@ fn mobl_table(file: &str) -> Vec<(f64, Vec<f64>, Vec<f64>)> {
 fn moment_arms_follow_the_mobl_tables() {
     let set = muscles();
     let check = |muscle: &MuscleProperties, pose: (f64, f64), expected: (f64, f64)| {
-        let at = muscle.path.at(pose.0, pose.1);
+        let at = muscle.path().at(pose.0, pose.1);
         // The fit's RMSE is below 1 mm; the smooth fit deliberately does not
         // follow MoBL's wrapping kinks (BRD near 10–15°, TRI near 70–80°,
         // anatomy.md), where single points differ by up to 4 mm.
@@ -145,7 +153,7 @@ fn moment_arms_follow_the_mobl_tables() {
             (at.elbow_moment_arm - expected.0).abs() < 4e-3
                 && (at.forearm_moment_arm - expected.1).abs() < 4e-3,
             "{:?} at {pose:?}: model ({}, {}) vs MoBL {expected:?}",
-            muscle.id,
+            muscle.id(),
             at.elbow_moment_arm,
             at.forearm_moment_arm
         );
@@ -166,7 +174,7 @@ fn moment_arms_follow_the_mobl_tables() {
 fn muscle_roles_match_the_anatomy() {
     let set = muscles();
     let arms = |id: MuscleId, elbow: f64, forearm: f64| {
-        let at = set[id.index()].path.at(elbow, forearm);
+        let at = set[id.index()].path().at(elbow, forearm);
         (at.elbow_moment_arm, at.forearm_moment_arm)
     };
     for (elbow, forearm) in [(0.5, 0.0), (FRAC_PI_2, -0.8), (2.0, 0.8)] {
@@ -209,7 +217,7 @@ fn isometric_moment(elbow: f64, forearm: f64, about_elbow: bool, sign: f64) -> f
     muscles()
         .iter()
         .map(|m| {
-            let at = m.path.at(elbow, forearm);
+            let at = m.path().at(elbow, forearm);
             let arm = if about_elbow {
                 at.elbow_moment_arm
             } else {
@@ -277,11 +285,11 @@ fn extension_pronation_and_supination_strength() {
 #[test]
 fn force_velocity_and_length_behave() {
     let m = &muscles()[MuscleId::BRA.index()];
-    let length = m.path.at(FRAC_PI_2, 0.0).length;
+    let length = m.path().at(FRAC_PI_2, 0.0).length;
     let isometric = muscle_force(m, 1.0, length, 0.0, 1.0).tension;
-    let shortening = muscle_force(m, 1.0, length, -0.5 * m.max_contraction_velocity, 1.0).tension;
-    let lengthening = muscle_force(m, 1.0, length, 0.5 * m.max_contraction_velocity, 1.0).tension;
-    let too_fast = muscle_force(m, 1.0, length, -2.0 * m.max_contraction_velocity, 1.0).tension;
+    let shortening = muscle_force(m, 1.0, length, -0.5 * m.max_contraction_velocity(), 1.0).tension;
+    let lengthening = muscle_force(m, 1.0, length, 0.5 * m.max_contraction_velocity(), 1.0).tension;
+    let too_fast = muscle_force(m, 1.0, length, -2.0 * m.max_contraction_velocity(), 1.0).tension;
     assert!(
         shortening < 0.25 * isometric && lengthening > isometric && lengthening < 1.5 * isometric
     );

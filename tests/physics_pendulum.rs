@@ -77,8 +77,8 @@ fn energy_is_conserved_without_dissipation_in_a_two_dof_swing() {
     p.shoulder_flexion = -FRAC_PI_2;
     p.elbow_angle_start = FRAC_PI_2 + 0.6;
     let mut arm = arm(p);
-    let physics = arm.physics_mut();
-    for joint in [&mut physics.elbow_joint, &mut physics.forearm_joint] {
+    let (elbow_joint, forearm_joint) = arm.joints_mut();
+    for joint in [elbow_joint, forearm_joint] {
         joint.damping = 0.0;
         joint.friction_moment = 0.0;
     }

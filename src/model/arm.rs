@@ -17,7 +17,7 @@ use super::muscle::{muscle_force, muscles, MuscleProperties, PathGeometry, Pose,
 use super::outputs::Outputs;
 use super::parameters::{ControllerMode, Parameters};
 use super::segments::SegmentInertia;
-use super::state::{LiveParts, State};
+use super::state::State;
 
 /// Half-width of the central difference that gives the rate of the
 /// feedforward's active state (s).
@@ -193,10 +193,14 @@ impl Arm {
         &self.physics
     }
 
-    /// Mutable physics, for studies that change the passive properties
-    /// (e.g. a frictionless joint in a test).
-    pub fn physics_mut(&mut self) -> &mut Physics {
-        &mut self.physics
+    /// The passive joints (elbow, forearm), mutable for studies that change
+    /// their properties (e.g. a frictionless joint in a test). The muscles'
+    /// properties are fixed: their paths and factors are derived once.
+    pub fn joints_mut(&mut self) -> (&mut PassiveJoint, &mut PassiveJoint) {
+        // Outputs read after the change are computed with it.
+        self.invalidate_outputs();
+        let physics = &mut self.physics;
+        (&mut physics.elbow_joint, &mut physics.forearm_joint)
     }
 
     pub fn inputs(&self) -> &Inputs {
@@ -321,11 +325,7 @@ impl Arm {
     fn integrate(&self, time: f64, state: &State, dt: f64) -> State {
         let substeps = self.stiff_substeps(state, dt);
         let h = dt / substeps as f64;
-        let p = &self.parameters;
-        let live = LiveParts {
-            active_state: p.activation_dynamics_enabled,
-            delayed_excitation: p.neural_delay > 0.0,
-        };
+        let live = self.parameters.live_parts();
         let mut state = *state;
         for k in 0..substeps {
             state = rk4_step(
@@ -499,15 +499,16 @@ impl Arm {
             }
         };
 
-        // Neural delay, then activation dynamics.
-        let delayed = if p.neural_delay > 0.0 {
+        // Neural delay, then activation dynamics: the state's live parts.
+        let live = p.live_parts();
+        let delayed = if live.delayed_excitation {
             rate.delayed_excitation =
                 delay_rates(&excitation, &state.delayed_excitation, p.neural_delay);
             state.delayed_excitation[DELAY_STAGES - 1]
         } else {
             excitation
         };
-        let active = if p.activation_dynamics_enabled {
+        let active = if live.active_state {
             for ((rate, &excitation), &active_state) in rate
                 .active_state
                 .iter_mut()

@@ -12,7 +12,7 @@ pub const PRONATION_RANGE: (f64, f64) = (-1.4, 1.4);
 
 /// Decay lengths inside the range beyond which an end stop's exponential
 /// (< e^−36 ≈ 2.3e-16) is taken as 0.
-pub const NEGLIGIBLE_DECAY_LENGTHS: f64 = 36.0;
+const NEGLIGIBLE_DECAY_LENGTHS: f64 = 36.0;
 
 /// |x| beyond which tanh(x) rounds to ±1 in double precision
 /// (1 − tanh 20 ≈ 8.5e-18, below half an ulp of 1).
@@ -96,8 +96,9 @@ impl PassiveJoint {
         }
     }
 
-    /// End-stop moment at an angle (N·m): pushes back into the range. Smooth
-    /// (analytic) everywhere, negligible away from the limits.
+    /// End-stop moment at an angle (N·m): pushes back into the range.
+    /// Smooth near the limits; exactly 0 deeper inside than 36 decay lengths
+    /// (0.18 rad), where it steps from below 1e-15 of its limit moment to 0.
     pub fn end_stop(&self, angle: f64) -> f64 {
         let (below, above) = self.end_stop_exponentials(angle);
         self.end_stop_moment * (below - above)

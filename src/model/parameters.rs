@@ -5,6 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::error::ParameterError;
+use super::state::LiveParts;
 
 /// Gains of one PID element: output (1) per rad of error, per rad·s, per rad/s.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -179,6 +180,16 @@ impl Parameters {
         match self.controller_mode {
             ControllerMode::Paper => (self.pid_elbow, self.pid_forearm),
             ControllerMode::Human => (self.human_pid_elbow, self.human_pid_forearm),
+        }
+    }
+
+    /// The parts of the state that evolve under these parameters: the
+    /// activation dynamics' and the neural delay's, when switched on. The
+    /// rates and the integrator both take them from here.
+    pub fn live_parts(&self) -> LiveParts {
+        LiveParts {
+            active_state: self.activation_dynamics_enabled,
+            delayed_excitation: self.neural_delay > 0.0,
         }
     }
 

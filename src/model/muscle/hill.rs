@@ -95,9 +95,26 @@ impl Fiber {
     }
 }
 
-/// F_max·strength·cos α: the tension along the path at f = 1 (N).
-fn tension_scale(muscle: &MuscleProperties, strength_scale: f64) -> f64 {
-    muscle.max_isometric_force * strength_scale * muscle.cos_pennation
+/// The tension parts of a fibre (N), F_max·strength·cos α times each
+/// curve; `resting` (active state 0) skips the contractile element's curves,
+/// whose tension would be multiplied by 0.
+fn fiber_tension_parts(
+    muscle: &MuscleProperties,
+    fiber: &Fiber,
+    strength_scale: f64,
+    resting: bool,
+) -> TensionParts {
+    let scale = muscle.max_isometric_force * strength_scale * muscle.cos_pennation;
+    TensionParts {
+        active_at_full_activation: if resting {
+            0.0
+        } else {
+            scale
+                * active_force_length(fiber.normalized_length)
+                * force_velocity(fiber.normalized_velocity)
+        },
+        passive: scale * passive_force_length(fiber.normalized_length),
+    }
 }
 
 /// Fibre length and velocity of a muscle on a rigid tendon, and its
@@ -110,19 +127,12 @@ pub fn tension_parts(
     strength_scale: f64,
 ) -> (f64, f64, TensionParts) {
     let fiber = Fiber::new(muscle, path_length, path_velocity);
-    let scale = tension_scale(muscle, strength_scale);
-    let parts = TensionParts {
-        active_at_full_activation: scale
-            * active_force_length(fiber.normalized_length)
-            * force_velocity(fiber.normalized_velocity),
-        passive: scale * passive_force_length(fiber.normalized_length),
-    };
+    let parts = fiber_tension_parts(muscle, &fiber, strength_scale, false);
     (fiber.length, fiber.velocity, parts)
 }
 
 /// Force of a muscle at the given active state (0–1), path length (m) and
-/// path lengthening velocity (m/s). `strength_scale` multiplies F_max. A
-/// resting muscle (active state 0) skips its contractile element's curves.
+/// path lengthening velocity (m/s). `strength_scale` multiplies F_max.
 pub fn muscle_force(
     muscle: &MuscleProperties,
     active_state: f64,
@@ -131,18 +141,11 @@ pub fn muscle_force(
     strength_scale: f64,
 ) -> MuscleForce {
     let fiber = Fiber::new(muscle, path_length, path_velocity);
-    let active = if active_state == 0.0 {
-        0.0
-    } else {
-        active_state
-            * active_force_length(fiber.normalized_length)
-            * force_velocity(fiber.normalized_velocity)
-    };
-    let passive = passive_force_length(fiber.normalized_length);
+    let parts = fiber_tension_parts(muscle, &fiber, strength_scale, active_state == 0.0);
     MuscleForce {
         fiber_length: fiber.length,
         fiber_velocity: fiber.velocity,
-        tension: tension_scale(muscle, strength_scale) * (active + passive),
+        tension: active_state * parts.active_at_full_activation + parts.passive,
     }
 }
 

@@ -125,8 +125,8 @@ impl PathPolynomial {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MusclePath {
     /// l_ref + P(θe_ref, θp_ref), the constant of the length (m).
-    pub length_constant: f64,
-    pub polynomial: PathPolynomial,
+    pub(super) length_constant: f64,
+    pub(super) polynomial: PathPolynomial,
 }
 
 /// Length and moment arms of one muscle at one pose.

@@ -13,6 +13,13 @@ use super::{MuscleProperties, MUSCLE_COUNT};
 /// even count, for two-wide vector registers); otherwise all nine are.
 const NARROW_LANES: usize = 8;
 
+/// P, ∂P/∂θe and ∂P/∂θp of `L` polynomials at one pose (m, m/rad).
+struct PolynomialSums<const L: usize> {
+    value: [f64; L],
+    elbow_slope: [f64; L],
+    forearm_slope: [f64; L],
+}
+
 /// The muscles' paths: coefficients by monomial (row) and distinct
 /// polynomial (column), and each muscle's polynomial and length constant.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -62,7 +69,7 @@ impl PathGeometry {
     }
 
     /// The first `L` polynomials' values and slopes at a pose.
-    fn sums<const L: usize>(&self, pose: &Pose) -> [[f64; L]; 3] {
+    fn sums<const L: usize>(&self, pose: &Pose) -> PolynomialSums<L> {
         let [mut value, mut elbow_slope, mut forearm_slope] = [[0.0; L]; 3];
         for (k, row) in self.coefficients.iter().enumerate() {
             let (elbow_power, forearm_power) = MONOMIALS[k];
@@ -80,18 +87,21 @@ impl PathGeometry {
                 }
             }
         }
-        [value, elbow_slope, forearm_slope]
+        PolynomialSums {
+            value,
+            elbow_slope,
+            forearm_slope,
+        }
     }
 
     /// Each muscle's path point from its polynomial's sums.
-    fn paths<const L: usize>(&self, sums: &[[f64; L]; 3]) -> [PathPoint; MUSCLE_COUNT] {
-        let [value, elbow_slope, forearm_slope] = sums;
+    fn paths<const L: usize>(&self, sums: &PolynomialSums<L>) -> [PathPoint; MUSCLE_COUNT] {
         std::array::from_fn(|m| {
             let lane = self.polynomial_of[m];
             PathPoint {
-                length: self.length_constant[m] - value[lane],
-                elbow_moment_arm: elbow_slope[lane],
-                forearm_moment_arm: forearm_slope[lane],
+                length: self.length_constant[m] - sums.value[lane],
+                elbow_moment_arm: sums.elbow_slope[lane],
+                forearm_moment_arm: sums.forearm_slope[lane],
             }
         })
     }

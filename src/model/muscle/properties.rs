@@ -14,29 +14,31 @@ use super::{MuscleId, MUSCLE_COUNT};
 /// for all muscles (Thelen 2003; OpenSim Thelen/Millard default, anatomy.md).
 pub const MAX_CONTRACTION_VELOCITY_IN_OPTIMAL_LENGTHS: f64 = 10.0;
 
-/// Properties of one muscle.
+/// Properties of one muscle. The fields are read through the methods of
+/// the same names and set only by [`MuscleProperties::new`], which derives
+/// the factors the force evaluation uses: they cannot drift apart.
 #[derive(Debug, Clone, Copy)]
 pub struct MuscleProperties {
-    pub id: MuscleId,
+    pub(super) id: MuscleId,
     /// Maximum isometric force F_max (N).
-    pub max_isometric_force: f64,
+    pub(super) max_isometric_force: f64,
     /// Optimal fibre length l_opt (m).
-    pub optimal_fiber_length: f64,
+    pub(super) optimal_fiber_length: f64,
     /// Tendon slack length (m); the tendon is rigid (MADYMO: no tendon element).
-    pub tendon_slack_length: f64,
+    pub(super) tendon_slack_length: f64,
     /// Pennation angle (rad), taken as constant.
-    pub pennation_angle: f64,
+    pub(super) pennation_angle: f64,
     /// cos(pennation_angle), used on every force evaluation.
-    pub cos_pennation: f64,
+    pub(super) cos_pennation: f64,
     /// Maximum contraction velocity (m/s).
-    pub max_contraction_velocity: f64,
+    pub(super) max_contraction_velocity: f64,
     /// 1/(l_opt·cos α): normalised fibre length per metre of path beyond the
     /// tendon slack (1/m), so a force evaluation needs no division.
-    pub normalized_length_per_path_length: f64,
+    pub(super) normalized_length_per_path_length: f64,
     /// 1/(v_max·cos α): normalised fibre velocity per m/s of path (s/m).
-    pub normalized_velocity_per_path_velocity: f64,
+    pub(super) normalized_velocity_per_path_velocity: f64,
     /// Muscle-tendon path over both joints.
-    pub path: MusclePath,
+    pub(super) path: MusclePath,
 }
 
 impl MuscleProperties {
@@ -66,6 +68,40 @@ impl MuscleProperties {
             normalized_velocity_per_path_velocity: 1.0 / (max_contraction_velocity * cos_pennation),
             path,
         }
+    }
+
+    pub fn id(&self) -> MuscleId {
+        self.id
+    }
+
+    /// Maximum isometric force F_max (N).
+    pub fn max_isometric_force(&self) -> f64 {
+        self.max_isometric_force
+    }
+
+    /// Optimal fibre length l_opt (m).
+    pub fn optimal_fiber_length(&self) -> f64 {
+        self.optimal_fiber_length
+    }
+
+    /// Tendon slack length (m).
+    pub fn tendon_slack_length(&self) -> f64 {
+        self.tendon_slack_length
+    }
+
+    /// Pennation angle (rad).
+    pub fn pennation_angle(&self) -> f64 {
+        self.pennation_angle
+    }
+
+    /// Maximum contraction velocity (m/s).
+    pub fn max_contraction_velocity(&self) -> f64 {
+        self.max_contraction_velocity
+    }
+
+    /// Muscle-tendon path over both joints.
+    pub fn path(&self) -> &MusclePath {
+        &self.path
     }
 }
 

@@ -1,0 +1,106 @@
+//! The hot path's shortcuts change nothing a user can see: outputs computed
+//! on request are those of the current time, state and inputs after
+//! every kind of change; the state parts the integrator skips have zero
+//! rates; the end stops' cutoff deep inside the range is below resolution.
+
+use activearm::model::{Arm, ControllerMode, Inputs, Outputs, Parameters, State};
+
+/// The outputs evaluated afresh at the arm's time and state.
+fn fresh_outputs(arm: &Arm) -> Outputs {
+    let mut report = Outputs::default();
+    arm.rates(arm.time(), arm.state(), Some(&mut report));
+    report
+}
+
+fn moving_arm() -> Arm {
+    let mut arm = Arm::new(Parameters::default(), Inputs::holding(0.4, 0.1), 0.0).unwrap();
+    arm.set_inputs(Inputs::holding(1.2, -0.3)).unwrap();
+    arm.advance(0.05).unwrap();
+    arm
+}
+
+#[test]
+fn outputs_on_request_follow_every_change() {
+    let mut arm = moving_arm();
+    // Read once, so that a stale cache would show below.
+    assert_eq!(*arm.outputs(), fresh_outputs(&arm));
+
+    arm.advance(0.013).unwrap();
+    assert_eq!(*arm.outputs(), fresh_outputs(&arm), "after a step");
+
+    let inputs = Inputs {
+        cocontraction: 0.2,
+        ..Inputs::holding(0.9, 0.2)
+    };
+    arm.set_inputs(inputs).unwrap();
+    assert_eq!(*arm.outputs(), fresh_outputs(&arm), "after new inputs");
+
+    let mut state = *arm.state();
+    state.elbow_velocity += 1.0;
+    arm.set_state(state).unwrap();
+    assert_eq!(*arm.outputs(), fresh_outputs(&arm), "after a new state");
+
+    let restored = Arm::from_snapshot(arm.snapshot()).unwrap();
+    assert_eq!(*restored.outputs(), fresh_outputs(&restored), "restored");
+}
+
+#[test]
+fn skipped_state_parts_have_zero_rates() {
+    // Every combination of the optional dynamics, in both controller modes,
+    // at a state where every part is away from zero.
+    for mode in [ControllerMode::Paper, ControllerMode::Human] {
+        for activation_dynamics_enabled in [false, true] {
+            for neural_delay in [0.0, 0.02] {
+                let parameters = Parameters {
+                    controller_mode: mode,
+                    activation_dynamics_enabled,
+                    neural_delay,
+                    ..Parameters::default()
+                };
+                let live = parameters.live_parts();
+                let mut arm = Arm::new(parameters, Inputs::holding(0.4, 0.1), 0.0).unwrap();
+                arm.set_inputs(Inputs::holding(1.4, -0.4)).unwrap();
+                arm.advance(0.03).unwrap();
+                let mut state: State = *arm.state();
+                state.active_state = [0.3; 9];
+                state.delayed_excitation = [[0.6; 9]; 4];
+                let rate = arm.rates(arm.time(), &state, None);
+                let label = format!(
+                    "{mode:?}, dynamics {activation_dynamics_enabled}, delay {neural_delay}"
+                );
+                if !live.active_state {
+                    assert_eq!(rate.active_state, [0.0; 9], "{label}");
+                } else {
+                    assert!(rate.active_state.iter().any(|&r| r != 0.0), "{label}");
+                }
+                if !live.delayed_excitation {
+                    assert_eq!(rate.delayed_excitation, [[0.0; 9]; 4], "{label}");
+                } else {
+                    assert!(
+                        rate.delayed_excitation.iter().flatten().any(|&r| r != 0.0),
+                        "{label}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn end_stop_cutoff_is_below_resolution() {
+    let arm = moving_arm();
+    let (elbow, forearm) = (arm.physics().elbow_joint, arm.physics().forearm_joint);
+    for joint in [elbow, forearm] {
+        let cutoff = 36.0 * joint.end_stop_decay;
+        for (limit, inward) in [(joint.range.0, 1.0), (joint.range.1, -1.0)] {
+            let just_outside_cutoff = joint.end_stop(limit + inward * (cutoff - 1e-9));
+            let beyond = joint.end_stop(limit + inward * (cutoff + 1e-9));
+            assert!(just_outside_cutoff.abs() < 1e-15 * joint.end_stop_moment);
+            assert!(
+                just_outside_cutoff != 0.0,
+                "the cutoff is not where it is said to be"
+            );
+            assert_eq!(beyond, 0.0);
+        }
+    }
+}
