@@ -1,5 +1,5 @@
 //! The hot path's shortcuts change nothing a user can see: outputs computed
-//! on request are those of the current time, state and inputs after
+//! on request are those of the current time, state, inputs and joints after
 //! every kind of change; the state parts the integrator skips have zero
 //! rates; the end stops' cutoff deep inside the range is below resolution.
 
@@ -35,6 +35,21 @@ fn outputs_on_request_follow_every_change() {
     arm.set_inputs(inputs).unwrap();
     assert_eq!(*arm.outputs(), fresh_outputs(&arm), "after new inputs");
 
+    // A raised lower limit of the elbow range moves the clamped target
+    // above the angle: the controller output turns round.
+    let physics = arm.physics();
+    let (mut elbow_joint, forearm_joint) = (physics.elbow_joint, physics.forearm_joint);
+    let before = arm.outputs().controller_elbow_output;
+    elbow_joint.range.0 = arm.state().elbow_angle + 0.8;
+    arm.set_joints(elbow_joint, forearm_joint);
+    assert_eq!(*arm.outputs(), fresh_outputs(&arm), "after new joints");
+    let after = arm.outputs().controller_elbow_output;
+    assert!(
+        before < 0.0 && after > 0.0,
+        "{before} -> {after} at {}",
+        arm.state().elbow_angle
+    );
+
     let mut state = *arm.state();
     state.elbow_velocity += 1.0;
     arm.set_state(state).unwrap();
@@ -57,7 +72,12 @@ fn skipped_state_parts_have_zero_rates() {
                     neural_delay,
                     ..Parameters::default()
                 };
-                let live = parameters.live_parts();
+                // Written out here, not taken from the code under test.
+                let live = activearm::model::state::LiveParts {
+                    active_state: activation_dynamics_enabled,
+                    delayed_excitation: neural_delay > 0.0,
+                };
+                assert_eq!(parameters.live_parts(), live);
                 let mut arm = Arm::new(parameters, Inputs::holding(0.4, 0.1), 0.0).unwrap();
                 arm.set_inputs(Inputs::holding(1.4, -0.4)).unwrap();
                 arm.advance(0.03).unwrap();
@@ -103,4 +123,26 @@ fn end_stop_cutoff_is_below_resolution() {
             assert_eq!(beyond, 0.0);
         }
     }
+}
+
+#[test]
+fn replaced_joints_act_from_the_time_they_are_set() {
+    // The same change set on a grid point and 0.4 steps later must give
+    // different motions: a change between grid points must not act from the
+    // grid point before it (where steps restart from).
+    let run = |delay_in_steps: f64| {
+        let mut arm = moving_arm();
+        let step = arm.parameters().solver_step_size;
+        if delay_in_steps > 0.0 {
+            arm.advance(delay_in_steps * step).unwrap();
+        }
+        let physics = arm.physics();
+        let (mut elbow_joint, forearm_joint) = (physics.elbow_joint, physics.forearm_joint);
+        elbow_joint.damping *= 50.0;
+        arm.set_joints(elbow_joint, forearm_joint);
+        arm.advance((10.0 - delay_in_steps) * step).unwrap();
+        *arm.state()
+    };
+    let (on_grid, between) = (run(0.0), run(0.4));
+    assert_ne!(on_grid.elbow_velocity, between.elbow_velocity);
 }

@@ -6,6 +6,7 @@ mod common;
 
 use std::f64::consts::FRAC_PI_2;
 
+use activearm::model::joint::PassiveJoint;
 use activearm::model::segments::SegmentInertia;
 use activearm::model::{Arm, GRAVITY};
 use common::{arm, passive_parameters, run};
@@ -77,11 +78,14 @@ fn energy_is_conserved_without_dissipation_in_a_two_dof_swing() {
     p.shoulder_flexion = -FRAC_PI_2;
     p.elbow_angle_start = FRAC_PI_2 + 0.6;
     let mut arm = arm(p);
-    let (elbow_joint, forearm_joint) = arm.joints_mut();
-    for joint in [elbow_joint, forearm_joint] {
-        joint.damping = 0.0;
-        joint.friction_moment = 0.0;
-    }
+    let lossless = |joint: PassiveJoint| PassiveJoint {
+        damping: 0.0,
+        friction_moment: 0.0,
+        ..joint
+    };
+    let physics = arm.physics();
+    let (elbow_joint, forearm_joint) = (physics.elbow_joint, physics.forearm_joint);
+    arm.set_joints(lossless(elbow_joint), lossless(forearm_joint));
     // Spin the forearm too, so the pronation-dependent elbow inertia and its
     // centrifugal/Coriolis terms are exercised; the spin stays within range.
     let mut state = *arm.state();

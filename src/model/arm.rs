@@ -57,7 +57,8 @@ impl Physics {
     }
 }
 
-/// Everything needed to continue a simulation exactly: what an FMU state holds.
+/// Everything needed to continue a simulation exactly (of an arm whose
+/// joints were not replaced with [`Arm::set_joints`]): what an FMU state holds.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ArmSnapshot {
     pub parameters: Parameters,
@@ -193,14 +194,20 @@ impl Arm {
         &self.physics
     }
 
-    /// The passive joints (elbow, forearm), mutable for studies that change
-    /// their properties (e.g. a frictionless joint in a test). The muscles'
-    /// properties are fixed: their paths and factors are derived once.
-    pub fn joints_mut(&mut self) -> (&mut PassiveJoint, &mut PassiveJoint) {
-        // Outputs read after the change are computed with it.
+    /// Replaces the passive joints (elbow, forearm), for studies that change
+    /// their properties (e.g. a frictionless joint in a test). They act from
+    /// now on, like new inputs: the trajectory restarts here, human mode
+    /// re-plans for the new ranges, and the outputs are recomputed. The
+    /// muscles' properties are fixed: their paths and factors are derived
+    /// once. Snapshots do not carry replaced joints (the parameters define
+    /// the joints of a restored arm).
+    pub fn set_joints(&mut self, elbow_joint: PassiveJoint, forearm_joint: PassiveJoint) {
+        self.physics.elbow_joint = elbow_joint;
+        self.physics.forearm_joint = forearm_joint;
+        self.anchor_state = self.state;
+        self.anchor_time = self.time;
+        self.replan();
         self.invalidate_outputs();
-        let physics = &mut self.physics;
-        (&mut physics.elbow_joint, &mut physics.forearm_joint)
     }
 
     pub fn inputs(&self) -> &Inputs {

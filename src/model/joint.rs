@@ -98,7 +98,8 @@ impl PassiveJoint {
 
     /// End-stop moment at an angle (N·m): pushes back into the range.
     /// Smooth near the limits; exactly 0 deeper inside than 36 decay lengths
-    /// (0.18 rad), where it steps from below 1e-15 of its limit moment to 0.
+    /// (0.18 rad at the default decay), where it steps from below 1e-15 of
+    /// its limit moment to 0.
     pub fn end_stop(&self, angle: f64) -> f64 {
         let (below, above) = self.end_stop_exponentials(angle);
         self.end_stop_moment * (below - above)

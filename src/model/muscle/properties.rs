@@ -14,9 +14,10 @@ use super::{MuscleId, MUSCLE_COUNT};
 /// for all muscles (Thelen 2003; OpenSim Thelen/Millard default, anatomy.md).
 pub const MAX_CONTRACTION_VELOCITY_IN_OPTIMAL_LENGTHS: f64 = 10.0;
 
-/// Properties of one muscle. The fields are read through the methods of
-/// the same names and set only by [`MuscleProperties::new`], which derives
-/// the factors the force evaluation uses: they cannot drift apart.
+/// Properties of one muscle, set only by [`MuscleProperties::new`], which
+/// derives the factors the force evaluation uses (cos α and the normalising
+/// factors), so they cannot drift apart. The cited properties are read
+/// through methods of the same names.
 #[derive(Debug, Clone, Copy)]
 pub struct MuscleProperties {
     pub(super) id: MuscleId,
