@@ -170,7 +170,7 @@ fn mjcf(joint_friction: bool) -> String {
     .unwrap();
     writeln!(w, "  <tendon>").unwrap();
     let mut actuators = String::new();
-    for (m, muscle) in physics.muscles.iter().enumerate() {
+    for (m, muscle) in physics.muscles().iter().enumerate() {
         let name = MuscleId::ALL[m].name();
         let path = muscle.path().at(FRAC_PI_2, 0.0);
         // MuJoCo: tendon length = Σ coef·q, moment arm = −∂length/∂q.
@@ -204,7 +204,7 @@ fn mjcf(joint_friction: bool) -> String {
         writeln!(w, "    <general name=\"{state}\" joint=\"elbow\" dyntype=\"integrator\" gainprm=\"0\" biasprm=\"0 0 0\" ctrllimited=\"false\"/>").unwrap();
     }
     writeln!(w, "  </actuator>\n</mujoco>").unwrap();
-    assert_eq!(physics.muscles.len(), MUSCLE_COUNT);
+    assert_eq!(physics.muscles().len(), MUSCLE_COUNT);
     x
 }
 

@@ -32,9 +32,10 @@ const MAX_SUBSTEPS: usize = 4096;
 /// The physical constants of one arm, derived from its parameters.
 #[derive(Debug, Clone)]
 pub struct Physics {
-    pub muscles: [MuscleProperties; MUSCLE_COUNT],
-    /// The muscles' paths, evaluated together (built from `muscles`).
-    pub paths: PathGeometry,
+    /// The muscles, and their paths evaluated together (built from them):
+    /// private, so that the two cannot disagree.
+    muscles: [MuscleProperties; MUSCLE_COUNT],
+    paths: PathGeometry,
     pub segments: SegmentInertia,
     pub elbow_joint: PassiveJoint,
     pub forearm_joint: PassiveJoint,
@@ -54,6 +55,16 @@ impl Physics {
             elbow_joint: PassiveJoint::elbow(),
             forearm_joint: PassiveJoint::forearm(),
         }
+    }
+
+    /// The nine muscles, in [`crate::model::MuscleId::ALL`] order.
+    pub fn muscles(&self) -> &[MuscleProperties; MUSCLE_COUNT] {
+        &self.muscles
+    }
+
+    /// The muscles' paths, evaluated together.
+    pub fn paths(&self) -> &PathGeometry {
+        &self.paths
     }
 }
 

@@ -47,9 +47,9 @@ pub fn feedforward(
     // share come for free.
     let mut active_moments = [(0.0, 0.0); MUSCLE_COUNT];
     let paths = physics
-        .paths
+        .paths()
         .at_pose(&Pose::new(elbow.angle, forearm.angle));
-    for (m, (muscle, path)) in physics.muscles.iter().zip(&paths).enumerate() {
+    for (m, (muscle, path)) in physics.muscles().iter().zip(&paths).enumerate() {
         let velocity =
             -(path.elbow_moment_arm * elbow.velocity + path.forearm_moment_arm * forearm.velocity);
         let (_, _, tension) = tension_parts(muscle, path.length, velocity, strength_scale);
