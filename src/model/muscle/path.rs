@@ -74,15 +74,55 @@ pub struct PathPolynomial {
     pub(super) coefficients: [f64; MONOMIAL_COUNT],
 }
 
-/// P and its partial derivatives at one pose.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct PolynomialValue {
-    /// P (m).
-    pub value: f64,
-    /// ∂P/∂θe (m/rad).
-    pub elbow_slope: f64,
-    /// ∂P/∂θp (m/rad).
-    pub forearm_slope: f64,
+/// P, ∂P/∂θe and ∂P/∂θp of `L` polynomials at one pose (m, m/rad).
+pub(super) struct PolynomialSums<const L: usize> {
+    pub(super) value: [f64; L],
+    pub(super) elbow_slope: [f64; L],
+    pub(super) forearm_slope: [f64; L],
+}
+
+impl<const L: usize> PolynomialSums<L> {
+    /// The sums of the first `L` polynomials whose coefficients stand by
+    /// monomial (row) and polynomial (lane), at a pose. The one summation of
+    /// every path evaluation, so all agree bit for bit.
+    pub(super) fn at_pose<const W: usize>(
+        coefficients: &[[f64; W]; MONOMIAL_COUNT],
+        pose: &Pose,
+    ) -> Self {
+        let [mut value, mut elbow_slope, mut forearm_slope] = [[0.0; L]; 3];
+        for (k, row) in coefficients.iter().enumerate() {
+            let (elbow_power, forearm_power) = MONOMIALS[k];
+            for lane in 0..L {
+                value[lane] += row[lane] * pose.value[k];
+            }
+            // A monomial without θe (θp) has no slope in it: skipped, not added as 0.
+            if elbow_power > 0 {
+                for lane in 0..L {
+                    elbow_slope[lane] += row[lane] * pose.elbow_slope[k];
+                }
+            }
+            if forearm_power > 0 {
+                for lane in 0..L {
+                    forearm_slope[lane] += row[lane] * pose.forearm_slope[k];
+                }
+            }
+        }
+        PolynomialSums {
+            value,
+            elbow_slope,
+            forearm_slope,
+        }
+    }
+
+    /// The length and moment arms of the path of polynomial `lane` with the
+    /// given length constant: l = constant − P, r = ∂P/∂θ.
+    pub(super) fn path_point(&self, lane: usize, length_constant: f64) -> PathPoint {
+        PathPoint {
+            length: length_constant - self.value[lane],
+            elbow_moment_arm: self.elbow_slope[lane],
+            forearm_moment_arm: self.forearm_slope[lane],
+        }
+    }
 }
 
 impl PathPolynomial {
@@ -104,19 +144,8 @@ impl PathPolynomial {
     }
 
     /// P, ∂P/∂θe and ∂P/∂θp at a pose.
-    pub fn at_pose(&self, pose: &Pose) -> PolynomialValue {
-        let mut sum = PolynomialValue::default();
-        for (k, &c) in self.coefficients.iter().enumerate() {
-            sum.value += c * pose.value[k];
-            // A monomial without θe (θp) has no slope in it: skipped, not added as 0.
-            if MONOMIALS[k].0 > 0 {
-                sum.elbow_slope += c * pose.elbow_slope[k];
-            }
-            if MONOMIALS[k].1 > 0 {
-                sum.forearm_slope += c * pose.forearm_slope[k];
-            }
-        }
-        sum
+    fn at_pose(&self, pose: &Pose) -> PolynomialSums<1> {
+        PolynomialSums::at_pose(&self.coefficients.map(|c| [c]), pose)
     }
 }
 
@@ -130,7 +159,7 @@ pub struct MusclePath {
 }
 
 /// Length and moment arms of one muscle at one pose.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PathPoint {
     /// Muscle-tendon length (m).
     pub length: f64,
@@ -140,17 +169,6 @@ pub struct PathPoint {
     pub forearm_moment_arm: f64,
 }
 
-impl PathPoint {
-    /// The path point of a length constant and its polynomial's value.
-    pub fn from_polynomial(length_constant: f64, polynomial: &PolynomialValue) -> Self {
-        PathPoint {
-            length: length_constant - polynomial.value,
-            elbow_moment_arm: polynomial.elbow_slope,
-            forearm_moment_arm: polynomial.forearm_slope,
-        }
-    }
-}
-
 impl MusclePath {
     /// A path with the given length at [`REFERENCE_POSE`] and coefficients
     /// (i, j, c_ij) of its polynomial.
@@ -158,14 +176,16 @@ impl MusclePath {
         let polynomial = PathPolynomial::new(coefficients);
         let reference = polynomial.at_pose(&Pose::new(REFERENCE_POSE.0, REFERENCE_POSE.1));
         MusclePath {
-            length_constant: length_at_reference + reference.value,
+            length_constant: length_at_reference + reference.value[0],
             polynomial,
         }
     }
 
     /// Length and moment arms at a pose.
     pub fn at_pose(&self, pose: &Pose) -> PathPoint {
-        PathPoint::from_polynomial(self.length_constant, &self.polynomial.at_pose(pose))
+        self.polynomial
+            .at_pose(pose)
+            .path_point(0, self.length_constant)
     }
 
     /// Length and moment arms at the pose (elbow flexion, pronation) in rad.

@@ -3,22 +3,15 @@
 //! MoBL moment arms are equal) are stored by monomial across polynomials, so
 //! each monomial of the pose multiplies one row of coefficients: a
 //! matrix-vector product the compiler vectorises, 7 polynomials for 9 paths.
-//! The sums run in the same order as [`PathPolynomial::at_pose`], so every
-//! muscle's result equals its own `path.at_pose` bit for bit.
+//! The sums are [`PolynomialSums::at_pose`], which each muscle's own
+//! `path.at_pose` uses too, so the results agree bit for bit.
 
-use super::path::{PathPoint, PathPolynomial, Pose, MONOMIALS, MONOMIAL_COUNT};
+use super::path::{PathPoint, PathPolynomial, PolynomialSums, Pose, MONOMIAL_COUNT};
 use super::{MuscleProperties, MUSCLE_COUNT};
 
 /// Polynomial lanes evaluated when the distinct polynomials fit in them (an
 /// even count, for two-wide vector registers); otherwise all nine are.
 const NARROW_LANES: usize = 8;
-
-/// P, ∂P/∂θe and ∂P/∂θp of `L` polynomials at one pose (m, m/rad).
-struct PolynomialSums<const L: usize> {
-    value: [f64; L],
-    elbow_slope: [f64; L],
-    forearm_slope: [f64; L],
-}
 
 /// The muscles' paths: coefficients by monomial (row) and distinct
 /// polynomial (column), and each muscle's polynomial and length constant.
@@ -62,47 +55,20 @@ impl PathGeometry {
     /// Every muscle's length and moment arms at a pose.
     pub fn at_pose(&self, pose: &Pose) -> [PathPoint; MUSCLE_COUNT] {
         if self.polynomial_count <= NARROW_LANES {
-            self.paths(&self.sums::<NARROW_LANES>(pose))
+            self.paths(&PolynomialSums::<NARROW_LANES>::at_pose(
+                &self.coefficients,
+                pose,
+            ))
         } else {
-            self.paths(&self.sums::<MUSCLE_COUNT>(pose))
-        }
-    }
-
-    /// The first `L` polynomials' values and slopes at a pose.
-    fn sums<const L: usize>(&self, pose: &Pose) -> PolynomialSums<L> {
-        let [mut value, mut elbow_slope, mut forearm_slope] = [[0.0; L]; 3];
-        for (k, row) in self.coefficients.iter().enumerate() {
-            let (elbow_power, forearm_power) = MONOMIALS[k];
-            for lane in 0..L {
-                value[lane] += row[lane] * pose.value[k];
-            }
-            if elbow_power > 0 {
-                for lane in 0..L {
-                    elbow_slope[lane] += row[lane] * pose.elbow_slope[k];
-                }
-            }
-            if forearm_power > 0 {
-                for lane in 0..L {
-                    forearm_slope[lane] += row[lane] * pose.forearm_slope[k];
-                }
-            }
-        }
-        PolynomialSums {
-            value,
-            elbow_slope,
-            forearm_slope,
+            self.paths(&PolynomialSums::<MUSCLE_COUNT>::at_pose(
+                &self.coefficients,
+                pose,
+            ))
         }
     }
 
     /// Each muscle's path point from its polynomial's sums.
     fn paths<const L: usize>(&self, sums: &PolynomialSums<L>) -> [PathPoint; MUSCLE_COUNT] {
-        std::array::from_fn(|m| {
-            let lane = self.polynomial_of[m];
-            PathPoint {
-                length: self.length_constant[m] - sums.value[lane],
-                elbow_moment_arm: sums.elbow_slope[lane],
-                forearm_moment_arm: sums.forearm_slope[lane],
-            }
-        })
+        std::array::from_fn(|m| sums.path_point(self.polynomial_of[m], self.length_constant[m]))
     }
 }
