@@ -6,7 +6,7 @@
 //! A state that is accepted must restore and step without a panic.
 #![no_main]
 
-use std::ffi::CString;
+use std::ffi::{CStr, CString};
 use std::ptr;
 use std::sync::OnceLock;
 
@@ -28,23 +28,34 @@ fn framed(payload: &[u8]) -> Vec<u8> {
     bytes
 }
 
+/// A co-simulation instance named `name` with the `functions`, which must
+/// outlive it; not null.
+///
+/// # Safety
+/// `functions` must stay valid until the instance is freed.
+unsafe fn instantiate(name: &CStr, functions: &fmi2CallbackFunctions) -> fmi2Component {
+    let guid = CString::new(activearm::GUID).unwrap();
+    let c = fmi2Instantiate(
+        name.as_ptr(),
+        fmi2Type::fmi2CoSimulation,
+        guid.as_ptr(),
+        ptr::null(),
+        functions,
+        0,
+        0,
+    );
+    assert!(!c.is_null());
+    c
+}
+
 /// The serialized state of an instance after a few steps, made once.
 fn real_blob() -> &'static [u8] {
     static BLOB: OnceLock<Vec<u8>> = OnceLock::new();
     BLOB.get_or_init(|| {
         let functions = callbacks(true);
-        let guid = CString::new(activearm::GUID).unwrap();
         // SAFETY: valid pointers throughout.
         unsafe {
-            let c = fmi2Instantiate(
-                c"seed".as_ptr(),
-                fmi2Type::fmi2CoSimulation,
-                guid.as_ptr(),
-                ptr::null(),
-                &functions,
-                0,
-                0,
-            );
+            let c = instantiate(c"seed", &functions);
             assert_eq!(
                 fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0),
                 fmi2Status::fmi2OK
@@ -96,19 +107,9 @@ fuzz_target!(|data: &[u8]| {
         m => patched(rest, m == 3),
     };
     let functions = callbacks(true);
-    let guid = CString::new(activearm::GUID).unwrap();
     // SAFETY: valid pointers throughout.
     unsafe {
-        let c = fmi2Instantiate(
-            c"fuzz".as_ptr(),
-            fmi2Type::fmi2CoSimulation,
-            guid.as_ptr(),
-            ptr::null(),
-            &functions,
-            0,
-            0,
-        );
-        assert!(!c.is_null());
+        let c = instantiate(c"fuzz", &functions);
         let mut state: fmi2FMUstate = ptr::null_mut();
         let status = fmi2DeSerializeFMUstate(c, bytes.as_ptr().cast(), bytes.len(), &mut state);
         if status == fmi2Status::fmi2OK {

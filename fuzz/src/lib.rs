@@ -99,9 +99,7 @@ type Plain = unsafe extern "C" fn(
 /// The callbacks with the reading logger, or without a logger.
 pub fn callbacks(with_logger: bool) -> fmi2CallbackFunctions {
     // SAFETY: same ABI for the arguments the FMU passes; see `logger`.
-    let logger = unsafe {
-        std::mem::transmute::<Plain, fmi2LoggerFunction>(logger)
-    };
+    let logger = unsafe { std::mem::transmute::<Plain, fmi2LoggerFunction>(logger) };
     fmi2CallbackFunctions {
         logger: with_logger.then_some(logger),
         allocateMemory: None,
