@@ -16,7 +16,8 @@ fn main() {
         // What a serialized FMU state holds: a blob from another layout must
         // not be taken for this model's.
         "src/model/arm.rs",
-        "src/model/controller/movement_plan.rs",
+        "src/model/delay_line.rs",
+        "src/model/controller/voluntary.rs",
         "src/fmi/fmu_state.rs",
         "src/fmi/instance.rs",
     ] {

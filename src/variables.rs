@@ -94,7 +94,7 @@ pub const CONTROLLER_MODE_ITEMS: &[(i32, &str, &str)] = &[
     (
         2,
         "human",
-        "minimum-jerk plan, internal-model feedforward and PID feedback (human.*)",
+        "voluntary servo on an internal model of the arm, its command delayed to the muscles, and reflex-like PID feedback (human.*)",
     ),
 ];
 
@@ -512,6 +512,27 @@ fn build() -> Vec<Variable> {
             get: |p| p.activation_dynamics_enabled,
             set: |p, v| p.activation_dynamics_enabled = v,
         }));
+    t.push("controller.adapt_gains",
+        "At initialization, scale the feedback gains (kp and ki together, kd apart) when the linearised closed loop at the start posture would not decay at 0.3 1/s; false: use them as given (a warning says when they are unstable)",
+        Parameter, Fixed,
+        Kind::Boolean(BooleanAccess {
+            get: |p| p.controller_adapt_gains,
+            set: |p, v| p.controller_adapt_gains = v,
+        }));
+    t.push("pid.derivative_filter",
+        "Filter the PID derivative term with pid.derivative_filter_time (false: the paper's plain derivative)",
+        Parameter, Fixed,
+        Kind::Boolean(BooleanAccess {
+            get: |p| p.pid_derivative_filter,
+            set: |p, v| p.pid_derivative_filter = v,
+        }));
+    t.push("pid.anti_windup",
+        "Conditional-integration anti-windup of the PID integral (false: the paper's plain integral)",
+        Parameter, Fixed,
+        Kind::Boolean(BooleanAccess {
+            get: |p| p.pid_anti_windup,
+            set: |p, v| p.pid_anti_windup = v,
+        }));
     t.parameter(
         "activation_dynamics.activation_time_constant",
         "s",
@@ -532,7 +553,7 @@ fn build() -> Vec<Variable> {
         "neural_delay",
         "s",
         ranges::NEURAL_DELAY,
-        "Mean neural delay from command to muscle (0 = none)",
+        "Neural delay: the muscles receive the controller's command this long after it is sent (a pure time delay; 0 = none)",
         |p| p.neural_delay,
         |p, v| p.neural_delay = v,
     );
@@ -578,28 +599,100 @@ fn build() -> Vec<Variable> {
         }),
     );
     t.parameter(
-        "human.movement_time",
+        "human.max_excitation",
+        "1",
+        ranges::HUMAN_MAX_EXCITATION,
+        "Human mode: soft upper limit of the voluntary command (the volunteers' EMG peaked at 0.87 of maximum)",
+        |p| p.human_max_excitation,
+        |p, v| p.human_max_excitation = v,
+    );
+    t.parameter(
+        "human.activation_tracking_time",
         "s",
-        ranges::HUMAN_MOVEMENT_TIME,
-        "Human mode: planned duration of a movement after a step of the specified angle",
-        |p| p.human_movement_time,
-        |p, v| p.human_movement_time = v,
+        (ranges::ACTIVATION_TIME_CONSTANT.0, ranges::HUMAN_TIME.1),
+        "Human mode: time in which the voluntary command brings the internal model's active states to those its servo asks for",
+        |p| p.human_activation_tracking_time,
+        |p, v| p.human_activation_tracking_time = v,
     );
     t.parameter(
-        "human.flexion_acceleration_share",
-        "1",
-        ranges::HUMAN_ACCELERATION_SHARE,
-        "Human mode: share of a planned elbow flexion spent accelerating",
-        |p| p.human_flexion_acceleration_share,
-        |p, v| p.human_flexion_acceleration_share = v,
+        "human.prediction_time",
+        "s",
+        ranges::HUMAN_TIME,
+        "Human mode: how far ahead the voluntary servo predicts the internal model's motion (activation still to come)",
+        |p| p.human_prediction_time,
+        |p, v| p.human_prediction_time = v,
     );
     t.parameter(
-        "human.extension_acceleration_share",
+        "human.servo.elbow.position_gain",
+        "1/s",
+        ranges::HUMAN_SERVO_GAIN,
+        "Human mode, elbow servo: velocity reference per rad of remaining distance near the target",
+        |p| p.human_servo_elbow.position_gain,
+        |p, v| p.human_servo_elbow.position_gain = v,
+    );
+    t.parameter(
+        "human.servo.elbow.velocity_gain",
+        "1/s",
+        ranges::HUMAN_SERVO_GAIN,
+        "Human mode, elbow servo: acceleration asked per rad/s of velocity error",
+        |p| p.human_servo_elbow.velocity_gain,
+        |p, v| p.human_servo_elbow.velocity_gain = v,
+    );
+    t.parameter(
+        "human.servo.elbow.flexion_acceleration",
+        "rad/s2",
+        ranges::HUMAN_ACCELERATION,
+        "Human mode, elbow servo: largest acceleration asked in the flexion direction (to start a flexion or stop an extension)",
+        |p| p.human_servo_elbow.positive_acceleration,
+        |p, v| p.human_servo_elbow.positive_acceleration = v,
+    );
+    t.parameter(
+        "human.servo.elbow.extension_acceleration",
+        "rad/s2",
+        ranges::HUMAN_ACCELERATION,
+        "Human mode, elbow servo: largest acceleration asked in the extension direction",
+        |p| p.human_servo_elbow.negative_acceleration,
+        |p, v| p.human_servo_elbow.negative_acceleration = v,
+    );
+    t.parameter(
+        "human.servo.forearm.position_gain",
+        "1/s",
+        ranges::HUMAN_SERVO_GAIN,
+        "Human mode, forearm servo: velocity reference per rad of remaining distance near the target",
+        |p| p.human_servo_forearm.position_gain,
+        |p, v| p.human_servo_forearm.position_gain = v,
+    );
+    t.parameter(
+        "human.servo.forearm.velocity_gain",
+        "1/s",
+        ranges::HUMAN_SERVO_GAIN,
+        "Human mode, forearm servo: acceleration asked per rad/s of velocity error",
+        |p| p.human_servo_forearm.velocity_gain,
+        |p, v| p.human_servo_forearm.velocity_gain = v,
+    );
+    t.parameter(
+        "human.servo.forearm.pronation_acceleration",
+        "rad/s2",
+        ranges::HUMAN_ACCELERATION,
+        "Human mode, forearm servo: largest acceleration asked in the pronation direction",
+        |p| p.human_servo_forearm.positive_acceleration,
+        |p, v| p.human_servo_forearm.positive_acceleration = v,
+    );
+    t.parameter(
+        "human.servo.forearm.supination_acceleration",
+        "rad/s2",
+        ranges::HUMAN_ACCELERATION,
+        "Human mode, forearm servo: largest acceleration asked in the supination direction",
+        |p| p.human_servo_forearm.negative_acceleration,
+        |p, v| p.human_servo_forearm.negative_acceleration = v,
+    );
+    t.parameter(
+        "human.reflex_cocontraction_gain",
         "1",
-        ranges::HUMAN_ACCELERATION_SHARE,
-        "Human mode: share of a planned elbow extension spent accelerating",
-        |p| p.human_extension_acceleration_share,
-        |p, v| p.human_extension_acceleration_share = v,
+        ranges::HUMAN_REFLEX_COCONTRACTION_GAIN,
+        "Human mode: relative increase of the feedback gains per unit co-contraction",
+        |p| p.human_reflex_cocontraction_gain,
+        |p, v| p.human_reflex_cocontraction_gain = v,
     );
     t.parameter(
         "human.pid.elbow.kp",

@@ -157,18 +157,84 @@ impl Instance {
         }
     }
 
-    fn build_arm(&self) -> Result<Arm, String> {
+    /// The model for the current parameters and inputs: settled at the
+    /// start posture, and with `analysed` also checked for stability (and
+    /// its feedback gains adapted) as at the end of initialization.
+    fn build_arm(&self, analysed: bool) -> Result<Arm, String> {
         let step = self.parameters.solver_step_size;
         check_time_range("startTime", self.experiment.start_time, step)?;
         if let Some(stop) = self.experiment.stop_time {
             check_time_range("stopTime", stop, step)?;
         }
-        Arm::new(
+        let (parameters, inputs, start) = (
             self.parameters.clone(),
             self.inputs,
             self.experiment.start_time,
-        )
+        );
+        if analysed {
+            Arm::initialized(parameters, inputs, start)
+        } else {
+            Arm::new(parameters, inputs, start)
+        }
         .map_err(|e| e.to_string())
+    }
+
+    /// What the stability analysis at initialization found, for the log:
+    /// a warning (unstable with the gains in force) or a note (gains adapted).
+    fn stability_message(arm: &Arm) -> Option<(fmi2Status, String)> {
+        let p = arm.parameters();
+        let scale = arm.feedback_scale();
+        let names = match p.controller_mode {
+            crate::model::ControllerMode::Paper => "pid.elbow.kp/ki/kd and pid.forearm.kp/ki/kd",
+            crate::model::ControllerMode::Human => {
+                "human.pid.elbow.kp/ki/kd and human.pid.forearm.kp/ki/kd"
+            }
+        };
+        let configuration = format!(
+            "neural_delay = {} s, activation_dynamics.enabled = {}, controller.mode = {:?}",
+            p.neural_delay, p.activation_dynamics_enabled, p.controller_mode
+        );
+        if !(scale.growth_rate < 0.0) {
+            Some((
+                fmi2Status::fmi2Warning,
+                format!(
+                    "fmi2ExitInitializationMode: the feedback gains {names} make the \
+                     linearised closed loop at the start posture unstable ({configuration}): \
+                     perturbations grow at {:.3} 1/s{}; expect an oscillation. Lower the gains \
+                     or the neural delay{}.",
+                    scale.growth_rate,
+                    if scale.proportional != 1.0 || scale.derivative != 1.0 {
+                        format!(
+                            " even with kp, ki x {} and kd x {} (controller.adapt_gains)",
+                            scale.proportional, scale.derivative
+                        )
+                    } else {
+                        String::new()
+                    },
+                    if p.controller_adapt_gains {
+                        ""
+                    } else {
+                        ", or set controller.adapt_gains = true"
+                    }
+                ),
+            ))
+        } else if scale.proportional != 1.0 || scale.derivative != 1.0 {
+            Some((
+                fmi2Status::fmi2OK,
+                format!(
+                    "fmi2ExitInitializationMode: controller.adapt_gains scaled {names} \
+                     (kp, ki x {}, kd x {}) for this configuration ({configuration}): the loop \
+                     at the start posture now decays at {:.3} 1/s (with the gains as given: \
+                     {:.3} 1/s)",
+                    scale.proportional,
+                    scale.derivative,
+                    -scale.growth_rate,
+                    -scale.given_growth_rate
+                ),
+            ))
+        } else {
+            None
+        }
     }
 
     pub fn setup_experiment(&mut self, experiment: Experiment) -> Result<fmi2Status, String> {
@@ -180,16 +246,28 @@ impl Instance {
 
     pub fn enter_initialization_mode(&mut self) -> Result<fmi2Status, String> {
         self.require(sm::ENTER_INITIALIZATION)?;
-        self.arm = Some(self.build_arm()?);
+        self.arm = Some(self.build_arm(false)?);
         self.machine = MachineState::InitializationMode;
         Ok(fmi2Status::fmi2OK)
     }
 
     pub fn exit_initialization_mode(&mut self) -> Result<fmi2Status, String> {
         self.require(sm::EXIT_INITIALIZATION)?;
-        self.arm = Some(self.build_arm()?);
+        let arm = self.build_arm(true)?;
+        let status = match Self::stability_message(&arm) {
+            Some((status, message)) => {
+                if status == fmi2Status::fmi2Warning {
+                    self.logger.warning(status, &message);
+                } else {
+                    self.logger.log(status, super::Category::StatusWarning, &message);
+                }
+                status
+            }
+            None => fmi2Status::fmi2OK,
+        };
+        self.arm = Some(arm);
         self.machine = MachineState::StepComplete;
-        Ok(fmi2Status::fmi2OK)
+        Ok(status)
     }
 
     pub fn terminate(&mut self) -> Result<fmi2Status, String> {

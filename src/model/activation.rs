@@ -1,12 +1,5 @@
-//! From the controller's command (excitation) to the muscle's active state:
-//! an optional neural delay, then optional first-order activation dynamics.
-
-use super::muscle::MUSCLE_COUNT;
-
-/// Number of first-order stages approximating the neural delay (an Erlang
-/// delay: dispersive like a nerve pathway, and a plain ODE the integrator
-/// advances and the FMU state captures).
-pub const DELAY_STAGES: usize = 4;
+//! From the (delayed) command, the excitation, to the muscle's active state:
+//! optional first-order activation dynamics.
 
 /// Rate of the active state (1/s) for excitation u and active state a:
 /// ȧ = (u − a)(u/τ_act + (1 − u)/τ_deact), Zajac 1989 / He et al. 1991
@@ -19,24 +12,6 @@ pub fn activation_rate(
 ) -> f64 {
     (excitation - active_state)
         * (excitation / activation_time_constant + (1.0 - excitation) / deactivation_time_constant)
-}
-
-/// Rates of the delay chain's stages for the given input (per muscle); the
-/// last stage is the delayed excitation. Each stage has time constant d/n.
-pub fn delay_rates(
-    input: &[f64; MUSCLE_COUNT],
-    stages: &[[f64; MUSCLE_COUNT]; DELAY_STAGES],
-    delay: f64,
-) -> [[f64; MUSCLE_COUNT]; DELAY_STAGES] {
-    let stage_rate = DELAY_STAGES as f64 / delay;
-    let mut rates = [[0.0; MUSCLE_COUNT]; DELAY_STAGES];
-    for k in 0..DELAY_STAGES {
-        let upstream = if k == 0 { input } else { &stages[k - 1] };
-        for m in 0..MUSCLE_COUNT {
-            rates[k][m] = stage_rate * (upstream[m] - stages[k][m]);
-        }
-    }
-    rates
 }
 
 /// The excitation that makes the active state `a` change at `rate` (1/s):

@@ -4,24 +4,45 @@ use std::cell::OnceCell;
 
 use serde::{Deserialize, Serialize};
 
-use super::activation::{activation_rate, delay_rates, excitation_for, DELAY_STAGES};
-use super::controller::{excitations, feedforward, pid_output, MovementPlan};
-use super::dynamics::{
-    accelerations, external_moments, forearm_axis, gravity_energy, kinetic_energy,
+use super::activation::{activation_rate, excitation_for};
+use super::controller::{
+    active_states_for, desired_acceleration, excitations, pid_output, smooth_excitations, soft_limit,
+    DesiredMotion,
+    PidOutput, ServoInput,
 };
+use super::delay_line::{Command, DelayLine};
+use super::dynamics::{forearm_axis, gravity_energy, kinetic_energy};
 use super::error::{SetupError, StepError};
 use super::inputs::Inputs;
-use super::integrator::{next_step_end, rk4_step};
+use super::integrator::{next_step_end, rk4_step_from};
 use super::joint::PassiveJoint;
-use super::muscle::{muscle_force, muscles, MuscleProperties, PathGeometry, Pose, MUSCLE_COUNT};
+use super::muscle::{muscles, MuscleProperties, PathGeometry, MUSCLE_COUNT};
+use super::musculoskeletal::{response, ExternalLoads, JointMotion};
 use super::outputs::Outputs;
 use super::parameters::{ControllerMode, Parameters};
 use super::segments::SegmentInertia;
+use super::stability::analyse;
 use super::state::State;
 
-/// Half-width of the central difference that gives the rate of the
-/// feedforward's active state (s).
-const FEEDFORWARD_DIFFERENCE_STEP: f64 = 1.0e-3;
+/// The slowest decay (1/s) of the linearised closed loop at the start
+/// posture for which the given feedback gains are kept.
+pub const REQUIRED_DECAY_RATE: f64 = 0.3;
+/// Candidate factors (proportional and integral, derivative) on the
+/// feedback gains that `controller.adapt_gains` tries, per mode: human
+/// mode's gains are near right and are tuned either way; the paper's gains
+/// were set for instantaneous muscles and only come down.
+const HUMAN_PROPORTIONAL_FACTORS: [f64; 4] = [0.25, 0.5, 1.0, 2.0];
+const HUMAN_DERIVATIVE_FACTORS: [f64; 4] = [0.5, 1.0, 2.0, 4.0];
+const PAPER_PROPORTIONAL_FACTORS: [f64; 6] = [1.0, 0.5, 0.25, 0.125, 0.0625, 0.03125];
+const PAPER_DERIVATIVE_FACTORS: [f64; 4] = [1.0, 0.5, 0.25, 0.125];
+
+/// Share of the voluntary command's limit over which it bends (soft limit).
+const MAX_EXCITATION_KNEE: f64 = 0.25;
+/// Bisection steps of the start equilibrium's search (resolution 2⁻⁴⁰ of
+/// the PID output range).
+const EQUILIBRIUM_BISECTIONS: usize = 40;
+/// Gauss–Seidel sweeps over the two DOFs of that search.
+const EQUILIBRIUM_SWEEPS: usize = 6;
 
 /// Largest phase ω·h of the end stops' oscillation in one RK4 step (rad):
 /// well inside RK4's stability limit (2.8) and accurate enough in an impact.
@@ -79,7 +100,40 @@ pub struct ArmSnapshot {
     pub time: f64,
     pub anchor_state: State,
     pub anchor_time: f64,
-    pub plans: [MovementPlan; 2],
+    pub delay_line: DelayLine,
+    pub feedback_scale: FeedbackScale,
+}
+
+/// Factors on the feedback gains chosen at initialization (1 and 1 unless
+/// `controller.adapt_gains` changed them), and the growth rate of the
+/// linearised closed loop at the start posture with them.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FeedbackScale {
+    /// Factor on kp and ki.
+    pub proportional: f64,
+    /// Factor on kd.
+    pub derivative: f64,
+    /// Largest real part of the closed loop's eigenvalues (1/s).
+    pub growth_rate: f64,
+    /// The growth rate with the gains as given.
+    pub given_growth_rate: f64,
+}
+
+impl FeedbackScale {
+    /// The gains as given, not analysed.
+    pub const GIVEN: FeedbackScale = FeedbackScale {
+        proportional: 1.0,
+        derivative: 1.0,
+        growth_rate: f64::NAN,
+        given_growth_rate: f64::NAN,
+    };
+
+    fn is_valid(&self) -> bool {
+        self.proportional.is_finite()
+            && self.proportional > 0.0
+            && self.derivative.is_finite()
+            && self.derivative > 0.0
+    }
 }
 
 /// The forearm with its muscles and controller.
@@ -97,26 +151,28 @@ pub struct Arm {
     /// points do not change the trajectory.
     anchor_state: State,
     anchor_time: f64,
-    /// Human mode's movement plans for (elbow, pronation).
-    plans: [MovementPlan; 2],
+    /// The controller's commands of the last neural delay, recorded at the
+    /// start of every internal step.
+    delay_line: DelayLine,
+    /// Factors on the feedback gains (see [`FeedbackScale`]).
+    feedback_scale: FeedbackScale,
     /// The outputs at (`time`, `state`), computed on first request after a
     /// change (a host that reads only the angles never pays for them).
     outputs: OnceCell<Outputs>,
 }
 
 impl Arm {
-    /// An arm at its start posture at `start_time`, at rest, with the
-    /// controller's states consistent with the inputs (no derivative kick, and
-    /// delayed and active states equal to the initial excitation).
+    /// An arm at its start posture at `start_time`, at rest: the controller's
+    /// states (integrators, filters, activations, internal model, delay line)
+    /// are those of the static equilibrium of that posture under the start
+    /// inputs (see [`Arm::settle`]).
     pub fn new(parameters: Parameters, inputs: Inputs, start_time: f64) -> Result<Arm, SetupError> {
         parameters.validate()?;
         inputs.validate()?;
         let physics = Physics::new(&parameters);
-        let duration = parameters.human_movement_time;
-        let plans = [
-            MovementPlan::resting(parameters.elbow_angle_start, start_time, duration),
-            MovementPlan::resting(parameters.forearm_angle_start, start_time, duration),
-        ];
+        // Room for the records of one delay and a few steps: no allocation
+        // while stepping in communication steps up to ten internal steps.
+        let capacity = (parameters.neural_delay / parameters.solver_step_size).ceil() as usize + 16;
         let mut arm = Arm {
             parameters,
             physics,
@@ -126,23 +182,276 @@ impl Arm {
             time: start_time,
             anchor_state: State::zero(),
             anchor_time: start_time,
-            plans,
+            delay_line: DelayLine::settled(start_time, Command::default(), capacity),
+            feedback_scale: FeedbackScale::GIVEN,
             outputs: OnceCell::new(),
         };
-        arm.state.elbow_angle = arm.parameters.elbow_angle_start;
-        arm.state.forearm_angle = arm.parameters.forearm_angle_start;
-        arm.replan();
-        let (elbow_error, forearm_error) = arm.angle_errors(start_time, &arm.state);
-        arm.state.elbow_filtered_error = elbow_error;
-        arm.state.forearm_filtered_error = forearm_error;
-        let mut report = Outputs::default();
-        arm.rates(start_time, &arm.state, Some(&mut report));
-        arm.state.active_state = report.excitation;
-        arm.state.delayed_excitation = [report.excitation; DELAY_STAGES];
-        arm.anchor_state = arm.state;
-        arm.invalidate_outputs();
+        arm.settle();
         arm.check_finite()?;
         Ok(arm)
+    }
+
+    /// [`Arm::new`], then the stability analysis of the closed loop at the
+    /// start posture ([`crate::model::stability`]): with
+    /// `controller.adapt_gains`, when the loop with the given feedback gains
+    /// decays slower than [`REQUIRED_DECAY_RATE`] (or grows), the factors
+    /// on kp/ki and on kd from the mode's candidates that make it decay
+    /// fastest are applied, and the arm is settled again with them.
+    pub fn initialized(
+        parameters: Parameters,
+        inputs: Inputs,
+        start_time: f64,
+    ) -> Result<Arm, SetupError> {
+        let mut arm = Arm::new(parameters, inputs, start_time)?;
+        let given = analyse(&arm).growth_rate;
+        let mut best = FeedbackScale {
+            growth_rate: given,
+            given_growth_rate: given,
+            ..FeedbackScale::GIVEN
+        };
+        if arm.parameters.controller_adapt_gains && !(given < -REQUIRED_DECAY_RATE) {
+            let (proportional, derivative): (&[f64], &[f64]) = match arm.parameters.controller_mode
+            {
+                ControllerMode::Human => (&HUMAN_PROPORTIONAL_FACTORS, &HUMAN_DERIVATIVE_FACTORS),
+                ControllerMode::Paper => (&PAPER_PROPORTIONAL_FACTORS, &PAPER_DERIVATIVE_FACTORS),
+            };
+            for &p in proportional {
+                for &d in derivative {
+                    arm.feedback_scale = FeedbackScale {
+                        proportional: p,
+                        derivative: d,
+                        ..best
+                    };
+                    arm.settle();
+                    let growth = analyse(&arm).growth_rate;
+                    if growth < best.growth_rate || best.growth_rate.is_nan() {
+                        best = FeedbackScale {
+                            proportional: p,
+                            derivative: d,
+                            growth_rate: growth,
+                            given_growth_rate: given,
+                        };
+                    }
+                }
+            }
+        }
+        arm.feedback_scale = best;
+        arm.settle();
+        arm.check_finite()?;
+        Ok(arm)
+    }
+
+    /// The factors on the feedback gains and the closed loop's growth rate.
+    pub fn feedback_scale(&self) -> &FeedbackScale {
+        &self.feedback_scale
+    }
+
+    /// Puts the arm at rest in its start posture and every controller state
+    /// in the static equilibrium there under the current inputs: the
+    /// internal model rests at the posture with the active states that hold
+    /// it against what it knows (gravity, payload, passive tissue,
+    /// co-contraction); the feedback's integrals supply what it does not
+    /// (hand loads, the upper arm's acceleration), found by bisection on the
+    /// PID outputs; the active states and the delay line carry the resulting
+    /// command as if it had been sent forever. A specified angle away from
+    /// the start posture then moves the arm from rest.
+    fn settle(&mut self) {
+        let p = &self.parameters;
+        let human = p.controller_mode == ControllerMode::Human;
+        let rest = JointMotion::resting(p.elbow_angle_start, p.forearm_angle_start);
+        let mut state = State::zero();
+        state.elbow_angle = rest.elbow_angle;
+        state.forearm_angle = rest.forearm_angle;
+        state.model.elbow_angle = rest.elbow_angle;
+        state.model.forearm_angle = rest.forearm_angle;
+        let voluntary = if human {
+            let held = self.holding_active_states(&rest);
+            state.model.active_state = held;
+            held.map(|a| soft_limit(a, p.human_max_excitation, self.knee()))
+        } else {
+            [0.0; MUSCLE_COUNT]
+        };
+        let cocontraction = self.inputs.cocontraction;
+        let command = |outputs: (f64, f64)| -> [f64; MUSCLE_COUNT] {
+            let feedback = if human {
+                smooth_excitations(outputs.0, outputs.1)
+            } else {
+                excitations(outputs.0, outputs.1, cocontraction)
+            };
+            std::array::from_fn(|m| (voluntary[m] + feedback[m]).clamp(0.0, 1.0))
+        };
+        let outputs = self.holding_outputs(&rest, &command);
+        let excitation = command(outputs);
+
+        // PID states that give these outputs with the errors at the start.
+        let (elbow_error, forearm_error) = match p.controller_mode {
+            ControllerMode::Paper => {
+                let (elbow_target, forearm_target) = self.clamped_targets();
+                (
+                    elbow_target - rest.elbow_angle,
+                    forearm_target - rest.forearm_angle,
+                )
+            }
+            ControllerMode::Human => (0.0, 0.0),
+        };
+        let (elbow_gains, forearm_gains) = self.feedback_gains();
+        let integral = |output: f64, kp: f64, ki: f64, error: f64| {
+            if ki > 0.0 && output.abs() < 1.0 {
+                (output - kp * error) / ki
+            } else {
+                0.0
+            }
+        };
+        state.elbow_error_integral = integral(outputs.0, elbow_gains.kp, elbow_gains.ki, elbow_error);
+        state.forearm_error_integral =
+            integral(outputs.1, forearm_gains.kp, forearm_gains.ki, forearm_error);
+        state.elbow_filtered_error = elbow_error;
+        state.forearm_filtered_error = forearm_error;
+        state.active_state = excitation;
+        self.delay_line.record(
+            self.time,
+            Command {
+                excitation,
+                model_angles: [rest.elbow_angle, rest.forearm_angle],
+                model_velocities: [0.0; 2],
+            },
+        );
+        self.state = state;
+        self.anchor_state = state;
+        self.anchor_time = self.time;
+        self.invalidate_outputs();
+    }
+
+    /// The PID outputs (elbow, forearm) in [−1, 1] for which the muscles,
+    /// at the active states `command(outputs)`, hold the arm at rest in
+    /// `rest` under the inputs: each DOF's acceleration rises with its own
+    /// output, so Gauss–Seidel sweeps of bisections find it (or the bound
+    /// when the muscles cannot hold the load).
+    fn holding_outputs(
+        &self,
+        rest: &JointMotion,
+        command: &impl Fn((f64, f64)) -> [f64; MUSCLE_COUNT],
+    ) -> (f64, f64) {
+        let p = &self.parameters;
+        let loads = self.loads();
+        let accelerations = |outputs: (f64, f64)| {
+            let r = response(
+                &self.physics,
+                p.muscle_strength_scale,
+                p.shoulder_flexion,
+                rest,
+                &command(outputs),
+                &loads,
+            );
+            (r.elbow_acceleration, r.forearm_acceleration)
+        };
+        let bisect = |f: &dyn Fn(f64) -> f64| {
+            let (mut low, mut high) = (-1.0_f64, 1.0_f64);
+            if f(low) >= 0.0 {
+                return low;
+            }
+            if f(high) <= 0.0 {
+                return high;
+            }
+            for _ in 0..EQUILIBRIUM_BISECTIONS {
+                let middle = 0.5 * (low + high);
+                if f(middle) < 0.0 {
+                    low = middle;
+                } else {
+                    high = middle;
+                }
+            }
+            0.5 * (low + high)
+        };
+        let mut outputs = (0.0, 0.0);
+        for _ in 0..EQUILIBRIUM_SWEEPS {
+            outputs.0 = bisect(&|o| accelerations((o, outputs.1)).0);
+            outputs.1 = bisect(&|o| accelerations((outputs.0, o)).1);
+        }
+        outputs
+    }
+
+    /// The internal model's active states that hold `rest` (0–1).
+    fn holding_active_states(&self, rest: &JointMotion) -> [f64; MUSCLE_COUNT] {
+        let still = |angle: f64| DesiredMotion {
+            angle,
+            velocity: 0.0,
+            acceleration: 0.0,
+        };
+        let p = &self.parameters;
+        active_states_for(
+            &self.physics,
+            p.shoulder_flexion,
+            p.muscle_strength_scale,
+            self.inputs.cocontraction,
+            &still(rest.elbow_angle),
+            &still(rest.forearm_angle),
+        )
+    }
+
+    /// Width of the voluntary command's soft limit.
+    fn knee(&self) -> f64 {
+        MAX_EXCITATION_KNEE * self.parameters.human_max_excitation
+    }
+
+    /// The external loads of the inputs.
+    fn loads(&self) -> ExternalLoads {
+        ExternalLoads {
+            shoulder_acceleration: self.inputs.shoulder_acceleration,
+            hand_force: self.inputs.hand_force,
+            hand_moment: self.inputs.hand_moment,
+        }
+    }
+
+    /// The feedback gains in force: the mode's, and in human mode raised
+    /// with co-contraction by `human.reflex_cocontraction_gain`.
+    fn feedback_gains(&self) -> (crate::model::PidGains, crate::model::PidGains) {
+        let scale = &self.feedback_scale;
+        let apply = |g: crate::model::PidGains| crate::model::PidGains {
+            kp: g.kp * scale.proportional,
+            ki: g.ki * scale.proportional,
+            kd: g.kd * scale.derivative,
+        };
+        let (elbow, forearm) = self.given_feedback_gains();
+        (apply(elbow), apply(forearm))
+    }
+
+    /// The feedback gains before [`FeedbackScale`].
+    fn given_feedback_gains(&self) -> (crate::model::PidGains, crate::model::PidGains) {
+        let p = &self.parameters;
+        match p.controller_mode {
+            ControllerMode::Paper => (p.pid_elbow, p.pid_forearm),
+            ControllerMode::Human => {
+                // Gains for the arm alone, carried over to this one by the
+                // inertia ratio (the internal model knows the payload and the
+                // segment masses), then raised with co-contraction. (They are
+                // not scaled with the delay: the stability analysis over the
+                // posture grid finds the same gains best for 15–50 ms, the
+                // activation dynamics' lag dominating the loop's.)
+                let reference = SegmentInertia::new(1.0, 0.0);
+                let segments = &self.physics.segments;
+                let cocontraction =
+                    1.0 + p.human_reflex_cocontraction_gain * self.inputs.cocontraction;
+                let scaled = |g: crate::model::PidGains, inertia_ratio: f64| {
+                    let factor = cocontraction * inertia_ratio;
+                    crate::model::PidGains {
+                        kp: g.kp * factor,
+                        ki: g.ki * factor,
+                        kd: g.kd * factor,
+                    }
+                };
+                (
+                    scaled(
+                        p.human_pid_elbow,
+                        segments.elbow_inertia_axisymmetric / reference.elbow_inertia_axisymmetric,
+                    ),
+                    scaled(
+                        p.human_pid_forearm,
+                        segments.forearm_axial_inertia / reference.forearm_axial_inertia,
+                    ),
+                )
+            }
+        }
     }
 
     /// Rejects a set-up whose state or outputs are not finite.
@@ -164,20 +473,21 @@ impl Arm {
         {
             return Err(SetupError::NonFiniteState);
         }
+        if !(snapshot.delay_line.is_valid()
+            && snapshot.delay_line.latest().0 <= snapshot.anchor_time)
+        {
+            return Err(SetupError::InvalidDelayLine);
+        }
+        if !snapshot.feedback_scale.is_valid() {
+            return Err(SetupError::NonFiniteState);
+        }
         let mut arm = Arm::new(snapshot.parameters, snapshot.inputs, snapshot.start_time)?;
+        arm.feedback_scale = snapshot.feedback_scale;
         arm.state = snapshot.state;
         arm.time = snapshot.time;
         arm.anchor_state = snapshot.anchor_state;
         arm.anchor_time = snapshot.anchor_time;
-        let duration = arm.parameters.human_movement_time;
-        if !snapshot
-            .plans
-            .iter()
-            .all(|plan| plan.is_valid() && plan.current.duration == duration)
-        {
-            return Err(SetupError::InvalidPlan);
-        }
-        arm.plans = snapshot.plans;
+        arm.delay_line = snapshot.delay_line;
         arm.invalidate_outputs();
         arm.check_finite()?;
         Ok(arm)
@@ -193,7 +503,8 @@ impl Arm {
             time: self.time,
             anchor_state: self.anchor_state,
             anchor_time: self.anchor_time,
-            plans: self.plans,
+            delay_line: self.delay_line.clone(),
+            feedback_scale: self.feedback_scale,
         }
     }
 
@@ -207,17 +518,15 @@ impl Arm {
 
     /// Replaces the passive joints (elbow, forearm), for studies that change
     /// their properties (e.g. a frictionless joint in a test). They act from
-    /// now on, like new inputs: the trajectory restarts here, human mode
-    /// re-plans for the new ranges, and the outputs are recomputed. The
-    /// muscles' properties are fixed: their paths and factors are derived
-    /// once. Snapshots do not carry replaced joints (the parameters define
-    /// the joints of a restored arm).
+    /// now on, like new inputs: the trajectory restarts here and the outputs
+    /// are recomputed. The muscles' properties are fixed: their paths and
+    /// factors are derived once. Snapshots do not carry replaced joints (the
+    /// parameters define the joints of a restored arm).
     pub fn set_joints(&mut self, elbow_joint: PassiveJoint, forearm_joint: PassiveJoint) {
         self.physics.elbow_joint = elbow_joint;
         self.physics.forearm_joint = forearm_joint;
         self.anchor_state = self.state;
         self.anchor_time = self.time;
-        self.replan();
         self.invalidate_outputs();
     }
 
@@ -234,32 +543,25 @@ impl Arm {
             self.anchor_state = self.state;
             self.anchor_time = self.time;
             self.inputs = inputs;
-            self.replan();
             self.invalidate_outputs();
         }
         Ok(())
     }
 
-    /// Human mode: a changed (range-clamped) target starts a new plan from
-    /// where the current plan stands. The planned motion starts one reaction
-    /// lead later (neural delay, and the activation time with activation
-    /// dynamics): the command issued now is felt at the muscle only then.
-    fn replan(&mut self) {
-        let (elbow_target, forearm_target) = self.clamped_targets();
-        let start = self.time + self.parameters.reaction_lead();
-        let [elbow_plan, forearm_plan] = &mut self.plans;
-        if elbow_plan.target() != elbow_target {
-            let flexing = elbow_target > elbow_plan.at(start).angle;
-            let share = if flexing {
-                self.parameters.human_flexion_acceleration_share
-            } else {
-                self.parameters.human_extension_acceleration_share
-            };
-            *elbow_plan = elbow_plan.replanned(elbow_target, start, share);
-        }
-        if forearm_plan.target() != forearm_target {
-            *forearm_plan = forearm_plan.replanned(forearm_target, start, 0.5);
-        }
+    /// Sets the inputs before the start and settles the arm under them
+    /// again (the FMU's initialization mode: inputs set there are start
+    /// inputs, and the arm starts at rest under them).
+    pub fn set_start_inputs(&mut self, inputs: Inputs) -> Result<(), SetupError> {
+        inputs.validate()?;
+        self.inputs = inputs;
+        self.time = self.start_time;
+        self.delay_line = DelayLine::settled(
+            self.start_time,
+            Command::default(),
+            self.delay_line.len().max(16),
+        );
+        self.settle();
+        Ok(())
     }
 
     pub fn state(&self) -> &State {
@@ -267,7 +569,8 @@ impl Arm {
     }
 
     /// Replaces the state (for tests and studies that start from a given
-    /// motion); non-finite states are rejected.
+    /// motion); non-finite states are rejected. The delay line keeps the
+    /// commands sent so far.
     pub fn set_state(&mut self, state: State) -> Result<(), SetupError> {
         if !state.is_finite() {
             return Err(SetupError::NonFiniteState);
@@ -283,11 +586,16 @@ impl Arm {
         self.time
     }
 
+    /// The delay line (the commands of the last neural delay).
+    pub fn delay_line(&self) -> &DelayLine {
+        &self.delay_line
+    }
+
     /// The outputs at the current time and state.
     pub fn outputs(&self) -> &Outputs {
         self.outputs.get_or_init(|| {
             let mut report = Outputs::default();
-            self.rates(self.time, &self.state, Some(&mut report));
+            self.evaluate(self.time, &self.state, &self.delay_line, Some(&mut report));
             report
         })
     }
@@ -305,6 +613,10 @@ impl Arm {
         let end = self.time + h;
         let step = self.parameters.solver_step_size;
         let (mut anchor_time, mut anchor_state) = (self.anchor_time, self.anchor_state);
+        let first_anchor = anchor_time;
+        // Records no step from the anchor on can ask for are dropped.
+        self.delay_line
+            .forget_before(anchor_time, self.parameters.neural_delay + step);
         // Steps from the anchor to the end: those of h, plus the anchor's lag
         // and the partial ones at both ends.
         let step_budget = ((end - anchor_time) / step).ceil() + 3.0;
@@ -314,10 +626,12 @@ impl Arm {
             steps_taken += 1.0;
             if next <= anchor_time || steps_taken > step_budget {
                 // Times so large that the grid is below double precision.
+                self.delay_line.truncate_after(first_anchor);
                 return Err(StepError::TimeResolution { time: anchor_time });
             }
             let state = self.integrate(anchor_time, &anchor_state, next - anchor_time);
             if !state.is_finite() {
+                self.delay_line.truncate_after(first_anchor);
                 return Err(StepError::NonFiniteState { time: anchor_time });
             }
             if on_grid {
@@ -335,30 +649,32 @@ impl Arm {
         Ok(())
     }
 
-    /// One internal step of `dt` from (`time`, `state`): one RK4 step, or as
-    /// many equal RK4 sub-steps as the end stops' stiffness needs when a
+    /// One internal step of `dt` from (`time`, `state`), which is an anchor:
+    /// the command there is recorded in the delay line, then one RK4 step, or
+    /// as many equal RK4 sub-steps as the end stops' stiffness needs when a
     /// joint is driven hard into one (large external loads), so the step
     /// stays stable. The count depends only on the state and `dt`, so the
     /// result still does not depend on how a host splits time.
-    fn integrate(&self, time: f64, state: &State, dt: f64) -> State {
+    fn integrate(&mut self, time: f64, state: &State, dt: f64) -> State {
+        let (first_rate, command) = self.evaluate(time, state, &self.delay_line, None);
+        self.delay_line.record(time, command);
         let substeps = self.stiff_substeps(state, dt);
         let h = dt / substeps as f64;
         let live = self.parameters.live_parts();
-        let mut state = *state;
-        for k in 0..substeps {
-            state = rk4_step(
-                |t, s| self.rates(t, s, None),
-                time + k as f64 * h,
-                &state,
-                h,
-                live,
-            );
+        let line = &self.delay_line;
+        let rates = |t: f64, s: &State| self.evaluate(t, s, line, None).0;
+        let mut state = rk4_step_from(&rates, time, state, &first_rate, h, live);
+        for k in 1..substeps {
+            let t = time + k as f64 * h;
+            let rate = rates(t, &state);
+            state = rk4_step_from(&rates, t, &state, &rate, h, live);
         }
         state
     }
 
     /// Sub-steps for which ω·h ≤ [`MAX_STIFF_PHASE_PER_STEP`], ω the end stops'
-    /// natural frequency at the deepest angle the step could reach.
+    /// natural frequency at the deepest angle the step could reach (of the
+    /// arm and of the internal model).
     fn stiff_substeps(&self, state: &State, dt: f64) -> usize {
         let segments = &self.physics.segments;
         let frequency = |joint: &PassiveJoint, angle: f64, velocity: f64, inertia: f64| {
@@ -368,18 +684,27 @@ impl Arm {
             (stiffness / inertia).sqrt()
         };
         let elbow_inertia = segments.elbow_inertia_axisymmetric;
-        let omega = frequency(
-            &self.physics.elbow_joint,
-            state.elbow_angle,
-            state.elbow_velocity,
-            elbow_inertia,
-        )
-        .max(frequency(
-            &self.physics.forearm_joint,
-            state.forearm_angle,
-            state.forearm_velocity,
-            segments.forearm_axial_inertia,
-        ));
+        let axial_inertia = segments.forearm_axial_inertia;
+        let mut omega = 0.0_f64;
+        let mut motions = vec_of_two(state.joint_motion(), state.model.joint_motion());
+        if !self.parameters.live_parts().internal_model {
+            motions[1] = motions[0];
+        }
+        for motion in motions {
+            omega = omega
+                .max(frequency(
+                    &self.physics.elbow_joint,
+                    motion.elbow_angle,
+                    motion.elbow_velocity,
+                    elbow_inertia,
+                ))
+                .max(frequency(
+                    &self.physics.forearm_joint,
+                    motion.forearm_angle,
+                    motion.forearm_velocity,
+                    axial_inertia,
+                ));
+        }
         let needed = (omega * dt / MAX_STIFF_PHASE_PER_STEP).ceil();
         if needed.is_finite() {
             (needed as usize).clamp(1, MAX_SUBSTEPS)
@@ -416,86 +741,177 @@ impl Arm {
         )
     }
 
-    /// The feedback's reference minus the actual angles (rad): the clamped
-    /// target (paper mode) or the plan at `time` (human mode).
-    fn angle_errors(&self, time: f64, state: &State) -> (f64, f64) {
-        let (elbow_reference, forearm_reference) = match self.parameters.controller_mode {
-            ControllerMode::Paper => self.clamped_targets(),
-            ControllerMode::Human => (self.plans[0].at(time).angle, self.plans[1].at(time).angle),
-        };
-        (
-            elbow_reference - state.elbow_angle,
-            forearm_reference - state.forearm_angle,
-        )
-    }
-
-    /// Human mode's feedforward excitation of each muscle at `time`: the
-    /// internal model's active states for the plan one neural delay ahead,
-    /// and, with activation dynamics, the excitations that make the active
-    /// states follow them (the activation dynamics inverted).
-    fn feedforward(&self, time: f64) -> [f64; MUSCLE_COUNT] {
-        let p = &self.parameters;
-        if p.controller_mode != ControllerMode::Human {
-            return [0.0; MUSCLE_COUNT];
-        }
-        let active_at = |t: f64| {
-            feedforward(
-                &self.physics,
-                p.shoulder_flexion,
-                p.muscle_strength_scale,
-                self.inputs.cocontraction,
-                &self.plans[0].at(t),
-                &self.plans[1].at(t),
-            )
-        };
-        let ahead = time + p.neural_delay;
-        if !p.activation_dynamics_enabled {
-            return active_at(ahead);
-        }
-        let before = active_at(ahead - FEEDFORWARD_DIFFERENCE_STEP);
-        let after = active_at(ahead + FEEDFORWARD_DIFFERENCE_STEP);
-        let mut excitation = [0.0; MUSCLE_COUNT];
-        for m in 0..MUSCLE_COUNT {
-            let active = 0.5 * (before[m] + after[m]);
-            let rate = (after[m] - before[m]) / (2.0 * FEEDFORWARD_DIFFERENCE_STEP);
-            excitation[m] = excitation_for(
-                active,
-                rate,
-                p.activation_time_constant,
-                p.deactivation_time_constant,
-            );
-        }
-        excitation
-    }
-
     /// Marks the outputs for recomputation after a change of time, state or inputs.
     fn invalidate_outputs(&mut self) {
         self.outputs = OnceCell::new();
     }
 
-    /// Rates of change of the whole state at `time`; with `report`, also
-    /// fills the outputs.
-    pub fn rates(&self, time: f64, state: &State, report: Option<&mut Outputs>) -> State {
+    /// Human mode's voluntary command (0–1 per muscle) at the internal
+    /// model's state, and the model's rates: the servo's desired
+    /// accelerations, turned by the internal model into active states, and
+    /// into the excitations that bring the model's active states there
+    /// (inverted activation dynamics), softly limited.
+    fn voluntary_command(&self, state: &State, rate: &mut State) -> [f64; MUSCLE_COUNT] {
         let p = &self.parameters;
-        let physics = &self.physics;
-        let mut rate = State::zero();
+        let model = &state.model;
+        let motion = model.joint_motion();
+        let (elbow_target, forearm_target) = self.clamped_targets();
+        let knee = self.knee();
+        let servo = |accelerations: (f64, f64)| -> [f64; MUSCLE_COUNT] {
+            let input = |target, angle, velocity, acceleration| ServoInput {
+                target,
+                angle,
+                velocity,
+                acceleration,
+            };
+            let elbow = desired_acceleration(
+                &p.human_servo_elbow,
+                &input(
+                    elbow_target,
+                    motion.elbow_angle,
+                    motion.elbow_velocity,
+                    accelerations.0,
+                ),
+                p.human_prediction_time,
+            );
+            let forearm = desired_acceleration(
+                &p.human_servo_forearm,
+                &input(
+                    forearm_target,
+                    motion.forearm_angle,
+                    motion.forearm_velocity,
+                    accelerations.1,
+                ),
+                p.human_prediction_time,
+            );
+            active_states_for(
+                &self.physics,
+                p.shoulder_flexion,
+                p.muscle_strength_scale,
+                self.inputs.cocontraction,
+                &DesiredMotion {
+                    angle: motion.elbow_angle,
+                    velocity: motion.elbow_velocity,
+                    acceleration: elbow,
+                },
+                &DesiredMotion {
+                    angle: motion.forearm_angle,
+                    velocity: motion.forearm_velocity,
+                    acceleration: forearm,
+                },
+            )
+        };
+        let known_loads = ExternalLoads::default();
+        let model_response = |active: &[f64; MUSCLE_COUNT]| {
+            response(
+                &self.physics,
+                p.muscle_strength_scale,
+                p.shoulder_flexion,
+                &motion,
+                active,
+                &known_loads,
+            )
+        };
+        let command;
+        let model_motion = if p.activation_dynamics_enabled {
+            let active = model.active_state.map(|a| a.clamp(0.0, 1.0));
+            let moving = model_response(&active);
+            let wanted = servo((moving.elbow_acceleration, moving.forearm_acceleration));
+            command = std::array::from_fn(|m| {
+                let rate_wanted = (wanted[m] - active[m]) / p.human_activation_tracking_time;
+                let u = excitation_for(
+                    active[m],
+                    rate_wanted,
+                    p.activation_time_constant,
+                    p.deactivation_time_constant,
+                );
+                soft_limit(u, p.human_max_excitation, knee)
+            });
+            for m in 0..MUSCLE_COUNT {
+                rate.model.active_state[m] = activation_rate(
+                    command[m],
+                    model.active_state[m],
+                    p.activation_time_constant,
+                    p.deactivation_time_constant,
+                );
+            }
+            moving
+        } else {
+            let wanted = servo((0.0, 0.0));
+            command = wanted.map(|a| soft_limit(a, p.human_max_excitation, knee));
+            model_response(&command)
+        };
+        rate.model.elbow_angle = model.elbow_velocity;
+        rate.model.forearm_angle = model.forearm_velocity;
+        rate.model.elbow_velocity = model_motion.elbow_acceleration;
+        rate.model.forearm_velocity = model_motion.forearm_acceleration;
+        command
+    }
 
-        // Controller: one PID per DOF on the angle error, plus (human mode)
-        // the feedforward of the internal model.
-        let (elbow_gains, forearm_gains) = p.feedback_gains();
-        let feedforward = self.feedforward(time);
-        let (elbow_error, forearm_error) = self.angle_errors(time, state);
-        let elbow_pid = pid_output(
+    /// Rates of change of the whole state at `time`, with the commands of
+    /// the past in `line`, and the command sent at `time`; with `report`,
+    /// also fills the outputs.
+    pub fn evaluate(
+        &self,
+        time: f64,
+        state: &State,
+        line: &DelayLine,
+        report: Option<&mut Outputs>,
+    ) -> (State, Command) {
+        let p = &self.parameters;
+        let mut rate = State::zero();
+        let delay = p.neural_delay;
+        let delayed = (delay > 0.0).then(|| line.at(time, delay));
+
+        // Controller: the paper's PID on (target − angle), or human mode's
+        // voluntary command plus PID feedback on (model angle one delay
+        // ago − angle).
+        let (elbow_gains, forearm_gains) = self.feedback_gains();
+        let options = p.pid_options();
+        let (voluntary, references) = match p.controller_mode {
+            ControllerMode::Paper => {
+                let (elbow_target, forearm_target) = self.clamped_targets();
+                ([0.0; MUSCLE_COUNT], [(elbow_target, 0.0), (forearm_target, 0.0)])
+            }
+            ControllerMode::Human => {
+                let voluntary = self.voluntary_command(state, &mut rate);
+                let m = &state.model;
+                let (angles, velocities) = match &delayed {
+                    Some(c) => (c.model_angles, c.model_velocities),
+                    None => (
+                        [m.elbow_angle, m.forearm_angle],
+                        [m.elbow_velocity, m.forearm_velocity],
+                    ),
+                };
+                (
+                    voluntary,
+                    [(angles[0], velocities[0]), (angles[1], velocities[1])],
+                )
+            }
+        };
+        let pid = |gains, reference: (f64, f64), angle: f64, velocity: f64, integral, filtered| {
+            pid_output(
+                gains,
+                &options,
+                reference.0 - angle,
+                reference.1 - velocity,
+                integral,
+                filtered,
+            )
+        };
+        let elbow_pid: PidOutput = pid(
             &elbow_gains,
-            p.pid_derivative_filter_time,
-            elbow_error,
+            references[0],
+            state.elbow_angle,
+            state.elbow_velocity,
             state.elbow_error_integral,
             state.elbow_filtered_error,
         );
-        let forearm_pid = pid_output(
+        let forearm_pid: PidOutput = pid(
             &forearm_gains,
-            p.pid_derivative_filter_time,
-            forearm_error,
+            references[1],
+            state.forearm_angle,
+            state.forearm_velocity,
             state.forearm_error_integral,
             state.forearm_filtered_error,
         );
@@ -503,34 +919,32 @@ impl Arm {
         rate.forearm_error_integral = forearm_pid.integral_rate;
         rate.elbow_filtered_error = elbow_pid.filtered_error_rate;
         rate.forearm_filtered_error = forearm_pid.filtered_error_rate;
-        let excitation = match p.controller_mode {
+        let feedback = match p.controller_mode {
             ControllerMode::Paper => excitations(
                 elbow_pid.output,
                 forearm_pid.output,
                 self.inputs.cocontraction,
             ),
-            ControllerMode::Human => {
-                // Feedforward (co-contraction included) and feedback add in
-                // each muscle's command.
-                let feedback = excitations(elbow_pid.output, forearm_pid.output, 0.0);
-                std::array::from_fn(|m| (feedforward[m] + feedback[m]).clamp(0.0, 1.0))
-            }
+            // Human mode's co-contraction is in its voluntary command.
+            ControllerMode::Human => smooth_excitations(elbow_pid.output, forearm_pid.output),
+        };
+        let excitation: [f64; MUSCLE_COUNT] =
+            std::array::from_fn(|m| (voluntary[m] + feedback[m]).clamp(0.0, 1.0));
+        let m = &state.model;
+        let command = Command {
+            excitation,
+            model_angles: [m.elbow_angle, m.forearm_angle],
+            model_velocities: [m.elbow_velocity, m.forearm_velocity],
         };
 
-        // Neural delay, then activation dynamics: the state's live parts.
-        let live = p.live_parts();
-        let delayed = if live.delayed_excitation {
-            rate.delayed_excitation =
-                delay_rates(&excitation, &state.delayed_excitation, p.neural_delay);
-            state.delayed_excitation[DELAY_STAGES - 1]
-        } else {
-            excitation
-        };
-        let active = if live.active_state {
+        // What reaches the muscles: the command one neural delay ago, then
+        // activation dynamics.
+        let arriving = delayed.map_or(excitation, |c| c.excitation);
+        let active = if p.activation_dynamics_enabled {
             for ((rate, &excitation), &active_state) in rate
                 .active_state
                 .iter_mut()
-                .zip(&delayed)
+                .zip(&arriving)
                 .zip(&state.active_state)
             {
                 *rate = activation_rate(
@@ -542,65 +956,27 @@ impl Arm {
             }
             state.active_state.map(|a| a.clamp(0.0, 1.0))
         } else {
-            delayed
+            arriving
         };
 
-        // Muscles: tension along each path, moments by its moment arms.
-        let mut force = [0.0; MUSCLE_COUNT];
-        let (mut elbow_muscle_moment, mut forearm_muscle_moment) = (0.0, 0.0);
-        let paths = physics
-            .paths
-            .at_pose(&Pose::new(state.elbow_angle, state.forearm_angle));
-        for (m, (muscle, path)) in physics.muscles.iter().zip(&paths).enumerate() {
-            let lengthening_velocity = -(path.elbow_moment_arm * state.elbow_velocity
-                + path.forearm_moment_arm * state.forearm_velocity);
-            let tension = muscle_force(
-                muscle,
-                active[m],
-                path.length,
-                lengthening_velocity,
-                p.muscle_strength_scale,
-            )
-            .tension;
-            force[m] = tension;
-            elbow_muscle_moment += tension * path.elbow_moment_arm;
-            forearm_muscle_moment += tension * path.forearm_moment_arm;
-        }
-
-        // Passive joints, gravity, vehicle motion and hand loads; then motion.
-        let total_flexion = p.shoulder_flexion + state.elbow_angle;
-        let (elbow_external, forearm_external) = external_moments(
-            &physics.segments,
-            total_flexion,
-            &self.inputs.shoulder_acceleration,
-            &self.inputs.hand_force,
-            &self.inputs.hand_moment,
-        );
-        let elbow_moment = elbow_muscle_moment
-            + physics
-                .elbow_joint
-                .moment(state.elbow_angle, state.elbow_velocity)
-            + elbow_external;
-        let forearm_moment = forearm_muscle_moment
-            + physics
-                .forearm_joint
-                .moment(state.forearm_angle, state.forearm_velocity)
-            + forearm_external;
-        let (elbow_acceleration, forearm_acceleration) = accelerations(
-            &physics.segments,
-            state.forearm_angle,
-            state.elbow_velocity,
-            state.forearm_velocity,
-            elbow_moment,
-            forearm_moment,
+        // The arm's motion under its muscles and the loads.
+        let motion = state.joint_motion();
+        let arm = response(
+            &self.physics,
+            p.muscle_strength_scale,
+            p.shoulder_flexion,
+            &motion,
+            &active,
+            &self.loads(),
         );
         rate.elbow_angle = state.elbow_velocity;
         rate.forearm_angle = state.forearm_velocity;
-        rate.elbow_velocity = elbow_acceleration;
-        rate.forearm_velocity = forearm_acceleration;
+        rate.elbow_velocity = arm.elbow_acceleration;
+        rate.forearm_velocity = arm.forearm_acceleration;
 
         if let Some(out) = report {
-            let hand = forearm_axis(total_flexion) * physics.segments.hand_distance;
+            let total_flexion = p.shoulder_flexion + state.elbow_angle;
+            let hand = forearm_axis(total_flexion) * self.physics.segments.hand_distance;
             *out = Outputs {
                 elbow_angle: state.elbow_angle,
                 elbow_velocity: state.elbow_velocity,
@@ -608,14 +984,25 @@ impl Arm {
                 forearm_velocity: state.forearm_velocity,
                 activation: active,
                 excitation,
-                force,
+                force: arm.force,
                 hand_position: [hand.x, hand.y, hand.z],
                 controller_elbow_output: elbow_pid.output,
                 controller_forearm_output: forearm_pid.output,
-                elbow_muscle_moment,
-                forearm_muscle_moment,
+                elbow_muscle_moment: arm.elbow_muscle_moment,
+                forearm_muscle_moment: arm.forearm_muscle_moment,
             };
         }
-        rate
+        (rate, command)
     }
+
+    /// Rates of change of the whole state at `time` (the delay line as it
+    /// stands); with `report`, also fills the outputs.
+    pub fn rates(&self, time: f64, state: &State, report: Option<&mut Outputs>) -> State {
+        self.evaluate(time, state, &self.delay_line, report).0
+    }
+}
+
+/// The two joint motions the end stops are checked at.
+fn vec_of_two(a: JointMotion, b: JointMotion) -> [JointMotion; 2] {
+    [a, b]
 }

@@ -84,8 +84,9 @@ pub enum SetupError {
     Input(InputError),
     /// A restored state holds a non-finite value.
     NonFiniteState,
-    /// A restored movement plan is non-finite or does not fit the parameters.
-    InvalidPlan,
+    /// A restored delay line is empty, non-finite, out of order or ahead of
+    /// the state.
+    InvalidDelayLine,
 }
 
 impl fmt::Display for SetupError {
@@ -94,9 +95,9 @@ impl fmt::Display for SetupError {
             SetupError::Parameter(e) => e.fmt(f),
             SetupError::Input(e) => e.fmt(f),
             SetupError::NonFiniteState => write!(f, "the state holds a non-finite value"),
-            SetupError::InvalidPlan => write!(
+            SetupError::InvalidDelayLine => write!(
                 f,
-                "the movement plan is non-finite or does not fit human.movement_time"
+                "the neural delay line is empty, non-finite, out of time order or ahead of the state"
             ),
         }
     }

@@ -12,6 +12,19 @@ pub fn rk4_step(
     live: LiveParts,
 ) -> State {
     let k1 = rate(time, state);
+    rk4_step_from(&rate, time, state, &k1, h, live)
+}
+
+/// [`rk4_step`] with the rate at the step's start, `k1`, already evaluated.
+pub fn rk4_step_from(
+    rate: &impl Fn(f64, &State) -> State,
+    time: f64,
+    state: &State,
+    k1: &State,
+    h: f64,
+    live: LiveParts,
+) -> State {
+    let k1 = *k1;
     let k2 = rate(time + 0.5 * h, &state.add_scaled(&k1, 0.5 * h, live));
     let k3 = rate(time + 0.5 * h, &state.add_scaled(&k2, 0.5 * h, live));
     let k4 = rate(time + h, &state.add_scaled(&k3, h, live));

@@ -12,15 +12,18 @@
 pub mod activation;
 pub mod arm;
 pub mod controller;
+pub mod delay_line;
 pub mod dynamics;
 pub mod error;
 pub mod inputs;
 pub mod integrator;
 pub mod joint;
 pub mod muscle;
+pub mod musculoskeletal;
 pub mod outputs;
 pub mod parameters;
 pub mod segments;
+pub mod stability;
 pub mod state;
 
 pub use arm::Arm;

@@ -4,6 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::controller::{PidOptions, ServoGains};
 use super::error::ParameterError;
 use super::state::LiveParts;
 
@@ -24,10 +25,11 @@ pub enum ControllerMode {
     /// The paper's controller: one PID per DOF on (specified − actual angle),
     /// muscles set directly by the clamped PID signals.
     Paper,
-    /// Human-like: a step of the specified angle starts a minimum-jerk plan
-    /// (`human.movement_time`); an internal model's feedforward issues the
-    /// command that plan needs, ahead by the neural delay and activation
-    /// time; PID feedback (`human.pid.*`) tracks the plan.
+    /// Human-like: a voluntary servo (`human.servo.*`) drives an internal
+    /// model of the arm toward the specified angles; its command goes to the
+    /// model at once and to the muscles one neural delay later, and
+    /// reflex-like PID feedback (`human.pid.*`) acts on the difference
+    /// between the model's delayed angles and the arm's.
     Human,
 }
 
@@ -45,21 +47,38 @@ pub struct Parameters {
     /// `pid.derivative_filter_time` (s): time constant of the first-order
     /// filter on the derivative term of both PID elements.
     pub pid_derivative_filter_time: f64,
+    /// `pid.derivative_filter`: filter the derivative term (time constant
+    /// `pid.derivative_filter_time`); false: the plain derivative (the paper).
+    pub pid_derivative_filter: bool,
+    /// `pid.anti_windup`: conditional-integration anti-windup; false: the
+    /// paper's plain integral.
+    pub pid_anti_windup: bool,
     /// `controller.mode`.
     pub controller_mode: ControllerMode,
-    /// `human.movement_time` (s): planned duration of a movement in human mode.
-    pub human_movement_time: f64,
-    /// `human.flexion_acceleration_share`, `human.extension_acceleration_share`
-    /// (1): share of a planned elbow flexion (extension) spent accelerating.
-    /// Below 0.5 for flexion and above for extension, the stronger flexors
-    /// take the short intense phases — accelerating a flexion, braking an
-    /// extension — and the weaker extensors, helped by gravity, the long
-    /// gentle ones.
-    pub human_flexion_acceleration_share: f64,
-    pub human_extension_acceleration_share: f64,
-    /// `human.pid.elbow.*`, `human.pid.forearm.*`: feedback gains of human mode.
+    /// `controller.adapt_gains`: at initialization, scale the mode's
+    /// feedback gains when the linearised closed loop at the start posture
+    /// would not decay (see `Arm::initialized`); false: use them as given.
+    pub controller_adapt_gains: bool,
+    /// `human.max_excitation` (1): the voluntary command's soft upper limit.
+    pub human_max_excitation: f64,
+    /// `human.activation_tracking_time` (s): time constant in which the
+    /// voluntary command brings the internal model's active states to the
+    /// ones its servo asks for (through the inverted activation dynamics).
+    pub human_activation_tracking_time: f64,
+    /// `human.prediction_time` (s): how far ahead the servo predicts the
+    /// model's motion (the activation still to come).
+    pub human_prediction_time: f64,
+    /// `human.servo.elbow.*`, `human.servo.forearm.*`: the voluntary servos.
+    pub human_servo_elbow: ServoGains,
+    pub human_servo_forearm: ServoGains,
+    /// `human.pid.elbow.*`, `human.pid.forearm.*`: reflex-like feedback
+    /// gains on (model angle one delay ago − actual angle).
     pub human_pid_elbow: PidGains,
     pub human_pid_forearm: PidGains,
+    /// `human.reflex_cocontraction_gain` (1): the feedback gains grow by
+    /// this factor per unit co-contraction (reflex gain rises with the
+    /// motoneuron pool's activity: automatic gain scaling).
+    pub human_reflex_cocontraction_gain: f64,
     /// `hand.payload_mass` (kg): a point mass held at the hand centre.
     pub hand_payload_mass: f64,
     /// `shoulder.flexion` (rad): upper-arm flexion about −y (0 = hanging).
@@ -104,32 +123,47 @@ impl Default for Parameters {
                 kd: 0.1,
             },
             pid_derivative_filter_time: 0.01,
-            controller_mode: ControllerMode::Paper,
-            // Human mode plan, chosen on the fast flexion-and-back (see the
-            // validation report): the fastest plan whose feedforward keeps the
-            // triceps command at the volunteers' EMG level.
-            human_movement_time: 0.36,
-            human_flexion_acceleration_share: 0.12,
-            human_extension_acceleration_share: 0.5,
-            // Feedback gains: the tuning tool's result for human mode
-            // (tools/tune_pid.py, results/tuning.json).
+            pid_derivative_filter: true,
+            pid_anti_windup: true,
+            // The most human configuration is the default (issue 10).
+            controller_mode: ControllerMode::Human,
+            controller_adapt_gains: true,
+            human_max_excitation: 0.9,
+            human_activation_tracking_time: 0.01,
+            human_prediction_time: 0.02,
+            human_servo_elbow: ServoGains {
+                position_gain: 12.0,
+                velocity_gain: 25.0,
+                positive_acceleration: 150.0,
+                negative_acceleration: 40.0,
+            },
+            human_servo_forearm: ServoGains {
+                position_gain: 15.0,
+                velocity_gain: 30.0,
+                positive_acceleration: 100.0,
+                negative_acceleration: 100.0,
+            },
             human_pid_elbow: PidGains {
-                kp: 0.185,
-                ki: 0.433,
-                kd: 0.0242,
+                kp: 0.3,
+                ki: 0.6,
+                kd: 0.03,
             },
             human_pid_forearm: PidGains {
-                kp: 0.42,
-                ki: 2.18,
-                kd: 0.1,
+                kp: 0.5,
+                ki: 2.0,
+                kd: 0.03,
             },
+            human_reflex_cocontraction_gain: 3.0,
             hand_payload_mass: 0.0,
             shoulder_flexion: 0.0,
-            activation_dynamics_enabled: false,
+            // Physiological by default: activation dynamics on.
+            activation_dynamics_enabled: true,
             // τ_act 10 ms, τ_deact 40 ms: Zajac 1989; OpenSim arm26 (Thelen 2003).
             activation_time_constant: 0.010,
             deactivation_time_constant: 0.040,
-            neural_delay: 0.0,
+            // 25 ms: the short-latency stretch reflex of the elbow muscles,
+            // 20–30 ms (anatomy.md; Pruszynski & Scott 2012: 20–50 ms).
+            neural_delay: 0.025,
             muscle_strength_scale: 1.0,
             segment_mass_scale: 1.0,
             solver_step_size: 0.00025,
@@ -160,10 +194,11 @@ pub mod ranges {
     /// Below, cost without accuracy gain; above, the stiff end stops are no
     /// longer resolved.
     pub const SOLVER_STEP_SIZE: (f64, f64) = (1.0e-6, 2.0e-3);
-    /// From the fastest voluntary movements (≈0.1 s for 27°, Wallace & Wright
-    /// 1982, anatomy.md) to slow ones.
-    pub const HUMAN_MOVEMENT_TIME: (f64, f64) = (0.05, 5.0);
-    pub const HUMAN_ACCELERATION_SHARE: (f64, f64) = (0.1, 0.9);
+    pub const HUMAN_MAX_EXCITATION: (f64, f64) = (0.05, 1.0);
+    pub const HUMAN_TIME: (f64, f64) = (0.0, 0.2);
+    pub const HUMAN_SERVO_GAIN: (f64, f64) = (0.0, 1.0e3);
+    pub const HUMAN_ACCELERATION: (f64, f64) = (1.0e-3, 1.0e4);
+    pub const HUMAN_REFLEX_COCONTRACTION_GAIN: (f64, f64) = (0.0, 100.0);
 }
 
 fn check(name: &'static str, value: f64, range: (f64, f64)) -> Result<(), ParameterError> {
@@ -183,25 +218,26 @@ impl Parameters {
         }
     }
 
-    /// The parts of the state that evolve under these parameters: the
-    /// activation dynamics' and the neural delay's, when switched on. The
-    /// rates and the integrator both take them from here.
-    pub fn live_parts(&self) -> LiveParts {
-        LiveParts {
-            active_state: self.activation_dynamics_enabled,
-            delayed_excitation: self.neural_delay > 0.0,
+    /// The PID additions switched on.
+    pub fn pid_options(&self) -> PidOptions {
+        PidOptions {
+            derivative_filter_time: self
+                .pid_derivative_filter
+                .then_some(self.pid_derivative_filter_time),
+            anti_windup: self.pid_anti_windup,
         }
     }
 
-    /// The time from a command to the muscle's response (s): the neural
-    /// delay, plus the activation time constant with activation dynamics.
-    pub fn reaction_lead(&self) -> f64 {
-        let activation = if self.activation_dynamics_enabled {
-            self.activation_time_constant
-        } else {
-            0.0
-        };
-        self.neural_delay + activation
+    /// The parts of the state that evolve under these parameters: the
+    /// activation dynamics', and the internal model's in human mode. The
+    /// rates and the integrator both take them from here.
+    pub fn live_parts(&self) -> LiveParts {
+        let human = self.controller_mode == ControllerMode::Human;
+        LiveParts {
+            active_state: self.activation_dynamics_enabled,
+            internal_model: human,
+            model_active_state: human && self.activation_dynamics_enabled,
+        }
     }
 
     /// Checks every parameter; the error names the first invalid one by its
@@ -276,19 +312,34 @@ impl Parameters {
             ranges::SOLVER_STEP_SIZE,
         )?;
         check(
-            "human.movement_time",
-            p.human_movement_time,
-            ranges::HUMAN_MOVEMENT_TIME,
+            "human.max_excitation",
+            p.human_max_excitation,
+            ranges::HUMAN_MAX_EXCITATION,
         )?;
         check(
-            "human.flexion_acceleration_share",
-            p.human_flexion_acceleration_share,
-            ranges::HUMAN_ACCELERATION_SHARE,
+            "human.activation_tracking_time",
+            p.human_activation_tracking_time,
+            (ranges::ACTIVATION_TIME_CONSTANT.0, ranges::HUMAN_TIME.1),
         )?;
         check(
-            "human.extension_acceleration_share",
-            p.human_extension_acceleration_share,
-            ranges::HUMAN_ACCELERATION_SHARE,
+            "human.prediction_time",
+            p.human_prediction_time,
+            ranges::HUMAN_TIME,
+        )?;
+        for (dof, servo) in [
+            ("elbow", &p.human_servo_elbow),
+            ("forearm", &p.human_servo_forearm),
+        ] {
+            let names = super::controller::voluntary::servo_variable_names(dof);
+            check(names[0], servo.position_gain, ranges::HUMAN_SERVO_GAIN)?;
+            check(names[1], servo.velocity_gain, ranges::HUMAN_SERVO_GAIN)?;
+            check(names[2], servo.positive_acceleration, ranges::HUMAN_ACCELERATION)?;
+            check(names[3], servo.negative_acceleration, ranges::HUMAN_ACCELERATION)?;
+        }
+        check(
+            "human.reflex_cocontraction_gain",
+            p.human_reflex_cocontraction_gain,
+            ranges::HUMAN_REFLEX_COCONTRACTION_GAIN,
         )?;
         Ok(())
     }

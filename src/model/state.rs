@@ -2,8 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::activation::DELAY_STAGES;
 use super::muscle::MUSCLE_COUNT;
+use super::musculoskeletal::JointMotion;
 
 /// The full continuous state (SI units). Rates of change use the same type.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -26,26 +26,56 @@ pub struct State {
     pub forearm_filtered_error: f64,
     /// Active state of each muscle (1), used when activation dynamics are on.
     pub active_state: [f64; MUSCLE_COUNT],
-    /// Stages of the neural delay chain of each muscle's excitation (1).
-    pub delayed_excitation: [[f64; MUSCLE_COUNT]; DELAY_STAGES],
+    /// The human-mode controller's internal model of the arm.
+    pub model: InternalModelState,
+}
+
+/// The state of the controller's internal model of the arm (human mode):
+/// the motion it predicts and its muscles' active states.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct InternalModelState {
+    /// Elbow flexion angle (rad) and velocity (rad/s).
+    pub elbow_angle: f64,
+    pub elbow_velocity: f64,
+    /// Pronation angle (rad) and velocity (rad/s).
+    pub forearm_angle: f64,
+    pub forearm_velocity: f64,
+    /// Active state of each of the model's muscles (1), with activation dynamics.
+    pub active_state: [f64; MUSCLE_COUNT],
+}
+
+impl InternalModelState {
+    /// The model's joint motion.
+    pub fn joint_motion(&self) -> JointMotion {
+        JointMotion {
+            elbow_angle: self.elbow_angle,
+            elbow_velocity: self.elbow_velocity,
+            forearm_angle: self.forearm_angle,
+            forearm_velocity: self.forearm_velocity,
+        }
+    }
 }
 
 /// Which optional parts of the state evolve. A part that does not (its
 /// dynamics switched off) has rate 0 and keeps its value, so the integrator
-/// skips it: the paper's default evolves 8 of the 53 components.
+/// skips it: the paper's configuration evolves 8 of the 39 components, the
+/// default (human mode, activation dynamics) 8 + 9 + 13.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct LiveParts {
     /// `active_state` (activation dynamics on).
     pub active_state: bool,
-    /// `delayed_excitation` (a neural delay).
-    pub delayed_excitation: bool,
+    /// The internal model's motion (human mode).
+    pub internal_model: bool,
+    /// The internal model's active states (human mode with activation dynamics).
+    pub model_active_state: bool,
 }
 
 impl LiveParts {
     /// Every part.
     pub const ALL: LiveParts = LiveParts {
         active_state: true,
-        delayed_excitation: true,
+        internal_model: true,
+        model_active_state: true,
     };
 }
 
@@ -72,15 +102,16 @@ impl State {
                 f(a, b);
             }
         }
-        if live.delayed_excitation {
-            for (stage, other_stage) in self
-                .delayed_excitation
-                .iter_mut()
-                .zip(other.delayed_excitation)
-            {
-                for (a, b) in stage.iter_mut().zip(other_stage) {
-                    f(a, b);
-                }
+        if live.internal_model {
+            let (model, other) = (&mut self.model, &other.model);
+            f(&mut model.elbow_angle, other.elbow_angle);
+            f(&mut model.elbow_velocity, other.elbow_velocity);
+            f(&mut model.forearm_angle, other.forearm_angle);
+            f(&mut model.forearm_velocity, other.forearm_velocity);
+        }
+        if live.model_active_state {
+            for (a, b) in self.model.active_state.iter_mut().zip(other.model.active_state) {
+                f(a, b);
             }
         }
     }
@@ -95,6 +126,25 @@ impl State {
     /// `self += h·rate` in the `live` parts.
     pub fn accumulate(&mut self, rate: &State, h: f64, live: LiveParts) {
         self.zip_with(rate, live, |a, r| *a += h * r);
+    }
+
+    /// The `live` components in a fixed order (for linearisation).
+    pub fn live_components(&self, live: LiveParts) -> Vec<f64> {
+        let mut values = Vec::new();
+        let mut copy = *self;
+        copy.zip_with(self, live, |_, v| values.push(v));
+        values
+    }
+
+    /// Sets the `live` components from `values`, in [`State::live_components`] order.
+    pub fn set_live_components(&mut self, live: LiveParts, values: &[f64]) {
+        let mut next = values.iter();
+        let copy = *self;
+        self.zip_with(&copy, live, |a, _| {
+            if let Some(&v) = next.next() {
+                *a = v;
+            }
+        });
     }
 
     /// True when every component is finite.
@@ -117,7 +167,23 @@ impl State {
             elbow_filtered_error: 0.0,
             forearm_filtered_error: 0.0,
             active_state: [0.0; MUSCLE_COUNT],
-            delayed_excitation: [[0.0; MUSCLE_COUNT]; DELAY_STAGES],
+            model: InternalModelState {
+                elbow_angle: 0.0,
+                elbow_velocity: 0.0,
+                forearm_angle: 0.0,
+                forearm_velocity: 0.0,
+                active_state: [0.0; MUSCLE_COUNT],
+            },
+        }
+    }
+
+    /// The arm's joint motion.
+    pub fn joint_motion(&self) -> JointMotion {
+        JointMotion {
+            elbow_angle: self.elbow_angle,
+            elbow_velocity: self.elbow_velocity,
+            forearm_angle: self.forearm_angle,
+            forearm_velocity: self.forearm_velocity,
         }
     }
 }

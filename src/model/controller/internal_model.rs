@@ -1,29 +1,52 @@
-//! The human-like controller's feedforward: an internal model (Wolpert &
-//! Kawato 1998) of the arm's own inertia, gravity, passive tissue and muscle
-//! capacity turns the planned motion into each muscle's active state that
+//! The human-like controller's internal model (Wolpert & Kawato 1998) of
+//! the arm's own inertia, gravity, payload, passive tissue and muscle
+//! capacity: it turns a desired motion into each muscle's active state that
 //! would produce it. Unexpected loads (hand force, vehicle motion) are not in
 //! it: feedback deals with those.
 
-use super::movement_plan::PlannedMotion;
 use super::muscle_roles::MUSCLE_ROLES;
 use crate::model::arm::Physics;
 use crate::model::dynamics::external_moments;
 use crate::model::muscle::{tension_parts, MuscleId, Pose, MUSCLE_COUNT};
 
-/// The active state (0–1) of each muscle for the planned motion, on top of
+/// Resting tone (1): the level each antagonist group keeps where the needed
+/// moment hands over between them. A model assumption, small beside the
+/// volunteers' 0.87 peak; it keeps the command smooth at rest, so a hold's
+/// linearisation describes it and no antagonist switches on and off.
+pub const RESTING_TONE: f64 = 0.01;
+
+/// A signed moment split into its positive and negative parts' smooth
+/// versions, (√(M² + ε²) ± M)/2: their difference is M, both ε/2 at M = 0.
+pub fn smooth_split(moment: f64, tone: f64) -> (f64, f64) {
+    let magnitude = moment.hypot(tone);
+    (0.5 * (magnitude + moment), 0.5 * (magnitude - moment))
+}
+
+/// Sweeps of the elbow-group / pronation-corrector balance.
+const BALANCE_SWEEPS: usize = 4;
+
+/// Angle (rad), velocity (rad/s) and acceleration (rad/s²) of one joint.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DesiredMotion {
+    pub angle: f64,
+    pub velocity: f64,
+    pub acceleration: f64,
+}
+
+/// The active state (0–1) of each muscle for the desired motion, on top of
 /// the co-contraction level every muscle holds (whose net moment the model
-/// knows too): the elbow's agonist group shares the moment still needed at
-/// one common level (as the paper's groups do); the pronation moment still
-/// missing, after the side effect of that group (biceps supinates, PT
-/// pronates), comes from the pure pronator (PT) or supinator (SUP), so biceps
-/// is not switched off to hold the forearm.
-pub fn feedforward(
+/// knows too): each elbow group shares its part of the moment still needed
+/// at one common level (as the paper's groups do); the pronation moment
+/// still missing, after the side effect of those groups (biceps supinates,
+/// PT pronates), comes from the pure pronator (PT) or supinator (SUP), so
+/// biceps is not switched off to hold the forearm.
+pub fn active_states_for(
     physics: &Physics,
     shoulder_flexion: f64,
     strength_scale: f64,
     cocontraction: f64,
-    elbow: &PlannedMotion,
-    forearm: &PlannedMotion,
+    elbow: &DesiredMotion,
+    forearm: &DesiredMotion,
 ) -> [f64; MUSCLE_COUNT] {
     let segments = &physics.segments;
     let (elbow_inertia, _) = segments.elbow_inertia(forearm.angle);
@@ -42,60 +65,112 @@ pub fn feedforward(
             .forearm_joint
             .moment(forearm.angle, forearm.velocity);
 
-    // Moments of each muscle's active force at full activation, at the
-    // planned pose and speed; the passive forces and the co-contraction's
-    // share come for free.
+    // Moments of each muscle's active force at full activation and of its
+    // passive force, at the desired pose and speed.
     let mut active_moments = [(0.0, 0.0); MUSCLE_COUNT];
     let paths = physics
         .paths()
         .at_pose(&Pose::new(elbow.angle, forearm.angle));
+    let mut passive_moments = [(0.0, 0.0); MUSCLE_COUNT];
     for (m, (muscle, path)) in physics.muscles().iter().zip(&paths).enumerate() {
         let velocity =
             -(path.elbow_moment_arm * elbow.velocity + path.forearm_moment_arm * forearm.velocity);
         let (_, _, tension) = tension_parts(muscle, path.length, velocity, strength_scale);
         let (active, passive) = (tension.active_at_full_activation, tension.passive);
-        let baseline = passive + cocontraction * active;
-        elbow_needed -= baseline * path.elbow_moment_arm;
-        forearm_needed -= baseline * path.forearm_moment_arm;
         active_moments[m] = (
             active * path.elbow_moment_arm,
             active * path.forearm_moment_arm,
         );
+        passive_moments[m] = (
+            passive * path.elbow_moment_arm,
+            passive * path.forearm_moment_arm,
+        );
     }
-
-    // The elbow group in the needed direction, at a common level.
-    let direction = elbow_needed.signum();
-    let group = |m: usize| MUSCLE_ROLES[m].elbow * direction > 0.0;
-    let capacity: f64 = (0..MUSCLE_COUNT)
-        .filter(|&m| group(m))
-        .map(|m| active_moments[m].0.abs())
-        .sum();
-    let level = if capacity > 0.0 {
-        (elbow_needed.abs() / capacity).min(1.0 - cocontraction)
-    } else {
-        0.0
+    let capacity = |sign: f64| -> f64 {
+        (0..MUSCLE_COUNT)
+            .filter(|&m| MUSCLE_ROLES[m].elbow * sign > 0.0)
+            .map(|m| active_moments[m].0.abs())
+            .sum()
     };
-    let mut active = [cocontraction; MUSCLE_COUNT];
-    for (m, a) in active.iter_mut().enumerate() {
-        if group(m) {
-            *a += level;
-        }
+    let (flexor_capacity, extensor_capacity) = (capacity(1.0), capacity(-1.0));
+
+    // Balanced co-contraction: the weaker elbow group works at the given
+    // level, the stronger at the level whose moment cancels it (equal
+    // excitation would flex: the flexors are about twice as strong).
+    let weaker = flexor_capacity.min(extensor_capacity);
+    let group_share = |c: f64| if c > 0.0 { weaker / c } else { 0.0 };
+    let mut baseline: [f64; MUSCLE_COUNT] = std::array::from_fn(|m| match MUSCLE_ROLES[m].elbow {
+        r if r > 0.0 => cocontraction * group_share(flexor_capacity),
+        r if r < 0.0 => cocontraction * group_share(extensor_capacity),
+        _ => cocontraction,
+    });
+    // The supinator co-contracts only as far as the others' baseline
+    // pronation moment leaves room (the biceps already supinates).
+    let sup = MuscleId::SUP.index();
+    let others_pronation: f64 = (0..MUSCLE_COUNT)
+        .filter(|&m| m != sup)
+        .map(|m| baseline[m] * active_moments[m].1)
+        .sum();
+    let supinator_capacity = active_moments[sup].1.abs();
+    if supinator_capacity > 0.0 {
+        baseline[sup] = (others_pronation / supinator_capacity).clamp(0.0, cocontraction);
+    }
+    for m in 0..MUSCLE_COUNT {
+        elbow_needed -= passive_moments[m].0 + baseline[m] * active_moments[m].0;
+        forearm_needed -= passive_moments[m].1 + baseline[m] * active_moments[m].1;
     }
 
-    // The pronation moment still missing, from PT or SUP.
-    let side_effect: f64 = (0..MUSCLE_COUNT)
-        .map(|m| (active[m] - cocontraction) * active_moments[m].1)
-        .sum();
-    let missing = forearm_needed - side_effect;
-    let corrector = if missing >= 0.0 {
-        MuscleId::PT
-    } else {
-        MuscleId::SUP
-    }
-    .index();
-    let corrector_capacity = active_moments[corrector].1.abs();
-    if corrector_capacity > 0.0 {
-        active[corrector] = (active[corrector] + missing.abs() / corrector_capacity).min(1.0);
+    // Each elbow group at a common level (as in the paper's groups), the
+    // needed moment handed over smoothly between them (both keep a resting
+    // tone where it is zero); then the pronation moment still missing after
+    // the groups' side effect (biceps supinates, PT pronates), handed over
+    // smoothly between PT and SUP. The correctors' own elbow moment (PT
+    // flexes) is fed back to the groups in a few sweeps, so the motion's
+    // moments balance to rounding.
+    let pt = MuscleId::PT.index();
+    let pronator_capacity = active_moments[pt].1.abs();
+    let level = |moment: f64, capacity: f64, room: f64| {
+        if capacity > 0.0 {
+            (moment / capacity).min(room)
+        } else {
+            0.0
+        }
+    };
+    let elbow_tone = 2.0 * RESTING_TONE * weaker;
+    let forearm_tone = 2.0 * RESTING_TONE * pronator_capacity.min(supinator_capacity);
+    let room = |m: usize| 1.0 - baseline[m];
+    let first_room = |sign: f64| {
+        (0..MUSCLE_COUNT)
+            .filter(|&m| MUSCLE_ROLES[m].elbow * sign > 0.0)
+            .map(room)
+            .fold(1.0, f64::min)
+    };
+    let (flexor_room, extensor_room) = (first_room(1.0), first_room(-1.0));
+    let mut corrector_moment = 0.0;
+    let mut active = baseline;
+    for _ in 0..BALANCE_SWEEPS {
+        let (flexion, extension) = smooth_split(elbow_needed - corrector_moment, elbow_tone);
+        let (flexor_level, extensor_level) = (
+            level(flexion, flexor_capacity, flexor_room),
+            level(extension, extensor_capacity, extensor_room),
+        );
+        active = std::array::from_fn(|m| match MUSCLE_ROLES[m].elbow {
+            r if r > 0.0 => baseline[m] + flexor_level,
+            r if r < 0.0 => baseline[m] + extensor_level,
+            _ => baseline[m],
+        });
+        let side_effect: f64 = (0..MUSCLE_COUNT)
+            .map(|m| (active[m] - baseline[m]) * active_moments[m].1)
+            .sum();
+        let (pronation, supination) = smooth_split(forearm_needed - side_effect, forearm_tone);
+        let (pronator_extra, supinator_extra) = (
+            level(pronation, pronator_capacity, 1.0 - active[pt]),
+            level(supination, supinator_capacity, 1.0 - active[sup]),
+        );
+        active[pt] += pronator_extra;
+        active[sup] += supinator_extra;
+        corrector_moment =
+            pronator_extra * active_moments[pt].0 + supinator_extra * active_moments[sup].0;
     }
     active
 }

@@ -1,14 +1,15 @@
 //! The controllers: the paper's PID element per DOF on (specified − actual
 //! angle), output clamped to [−1, 1], combined per muscle by its role; and a
-//! human-like mode that tracks a minimum-jerk plan with feedforward from an
-//! internal model plus the same PID feedback.
+//! human-like mode in which a voluntary servo drives an internal model of the
+//! arm, whose command reaches the muscles one neural delay later, while
+//! reflex-like PID feedback corrects the arm's deviation from the model.
 
 pub mod internal_model;
-pub mod movement_plan;
 pub mod muscle_roles;
 pub mod pid;
+pub mod voluntary;
 
-pub use internal_model::feedforward;
-pub use movement_plan::{MovementPlan, PlanSegment, PlannedMotion};
-pub use muscle_roles::{excitations, MUSCLE_ROLES};
-pub use pid::{pid_output, PidOutput};
+pub use internal_model::{active_states_for, DesiredMotion};
+pub use muscle_roles::{excitations, smooth_excitations, MUSCLE_ROLES};
+pub use pid::{pid_output, PidOptions, PidOutput};
+pub use voluntary::{desired_acceleration, soft_limit, ServoGains, ServoInput};

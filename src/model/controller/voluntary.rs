@@ -1,0 +1,122 @@
+//! The voluntary servo that drives the internal model toward the specified
+//! angle: a braking-curve velocity reference (the fastest speed from which
+//! the joint can still stop at the target with a chosen deceleration, linear
+//! near it) tracked by a velocity loop, on the motion predicted a short time
+//! ahead so that the activation still to come (the active state's decay
+//! after the command drops) is allowed for.
+
+use serde::{Deserialize, Serialize};
+
+/// Gains of one degree of freedom's servo.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ServoGains {
+    /// Velocity reference per rad of remaining distance near the target (1/s).
+    pub position_gain: f64,
+    /// Acceleration per rad/s of velocity error (1/s).
+    pub velocity_gain: f64,
+    /// Largest acceleration asked in the positive direction (flexion,
+    /// pronation), rad/s²: to start a positive motion or stop a negative one.
+    pub positive_acceleration: f64,
+    /// Largest acceleration asked in the negative direction (extension,
+    /// supination), rad/s².
+    pub negative_acceleration: f64,
+}
+
+/// The FMU names of a servo's four gains (`dof`: "elbow" or "forearm"), in
+/// [`ServoGains`] field order.
+pub fn servo_variable_names(dof: &str) -> [&'static str; 4] {
+    if dof == "elbow" {
+        [
+            "human.servo.elbow.position_gain",
+            "human.servo.elbow.velocity_gain",
+            "human.servo.elbow.flexion_acceleration",
+            "human.servo.elbow.extension_acceleration",
+        ]
+    } else {
+        [
+            "human.servo.forearm.position_gain",
+            "human.servo.forearm.velocity_gain",
+            "human.servo.forearm.pronation_acceleration",
+            "human.servo.forearm.supination_acceleration",
+        ]
+    }
+}
+
+/// The joint's motion as the servo sees it (rad, rad/s, rad/s²).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ServoInput {
+    pub target: f64,
+    pub angle: f64,
+    pub velocity: f64,
+    pub acceleration: f64,
+}
+
+/// The acceleration (rad/s²) the servo asks of the joint, looking
+/// `prediction_time` seconds ahead: toward the braking curve of the opposite
+/// direction's acceleration limit, within both limits.
+pub fn desired_acceleration(gains: &ServoGains, input: &ServoInput, prediction_time: f64) -> f64 {
+    let t = prediction_time;
+    let angle = input.angle + input.velocity * t + 0.5 * input.acceleration * t * t;
+    let velocity = input.velocity + input.acceleration * t;
+    let remaining = input.target - angle;
+    let deceleration = if remaining >= 0.0 {
+        gains.negative_acceleration
+    } else {
+        gains.positive_acceleration
+    };
+    let distance = remaining.abs();
+    let speed = (gains.position_gain * distance).min((2.0 * deceleration * distance).sqrt());
+    (gains.velocity_gain * (remaining.signum() * speed - velocity))
+        .clamp(-gains.negative_acceleration, gains.positive_acceleration)
+}
+
+/// A smooth upper limit: `u` unchanged up to `limit − knee`, then bending
+/// over to approach `limit` (continuous slope), so a strong command reaches
+/// the limit without a corner.
+pub fn soft_limit(u: f64, limit: f64, knee: f64) -> f64 {
+    let start = limit - knee;
+    if u <= start {
+        u
+    } else {
+        limit - knee * (-(u - start) / knee).exp()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_servo_rests_at_its_target_and_brakes_on_the_curve() {
+        let gains = ServoGains {
+            position_gain: 10.0,
+            velocity_gain: 30.0,
+            positive_acceleration: 100.0,
+            negative_acceleration: 50.0,
+        };
+        let at_rest = ServoInput {
+            target: 1.0,
+            angle: 1.0,
+            velocity: 0.0,
+            acceleration: 0.0,
+        };
+        assert_eq!(desired_acceleration(&gains, &at_rest, 0.02), 0.0);
+        // Moving at the braking curve's speed toward the target: no change asked.
+        let distance: f64 = 0.5;
+        let on_curve = ServoInput {
+            target: 1.0,
+            angle: 1.0 - distance,
+            velocity: (2.0 * 50.0 * distance).sqrt(),
+            acceleration: 0.0,
+        };
+        assert!(desired_acceleration(&gains, &on_curve, 0.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_soft_limit_is_smooth_and_bounded() {
+        assert_eq!(soft_limit(0.3, 0.9, 0.2), 0.3);
+        assert!(soft_limit(5.0, 0.9, 0.2) < 0.9);
+        let (a, b) = (soft_limit(0.7 - 1e-9, 0.9, 0.2), soft_limit(0.7 + 1e-9, 0.9, 0.2));
+        assert!(((b - a) / 2e-9 - 1.0).abs() < 1e-5);
+    }
+}

@@ -1,0 +1,204 @@
+//! The neural delay: a pure transport delay of the controller's signals.
+//!
+//! A muscle answers its command, and the reflex loop the sensed angle, only
+//! one conduction time later (short-latency stretch reflex 20–30 ms,
+//! anatomy.md; "neural delay as a time offset followed by activation
+//! dynamics", as in the active human body models listed there). So the
+//! delay is a time shift, not a filter: before `delay` seconds have passed,
+//! nothing of a new command reaches the muscle.
+//!
+//! The line keeps the controller's record ([`Command`]) at the integrator's
+//! grid points and interpolates linearly between them. The record of a step
+//! is taken at its start, so a delay shorter than the step holds the last
+//! record (it acts as one step).
+
+use std::collections::VecDeque;
+
+use serde::{Deserialize, Serialize};
+
+use super::muscle::MUSCLE_COUNT;
+
+/// What the controller sends at one instant and the delay line carries: the
+/// muscles' excitations, and (human mode) the internal model's angles, which
+/// the feedback compares with the sensed angles one delay later.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Command {
+    /// Excitation of each muscle (1).
+    pub excitation: [f64; MUSCLE_COUNT],
+    /// The internal model's elbow and pronation angles (rad).
+    pub model_angles: [f64; 2],
+    /// The internal model's elbow and pronation velocities (rad/s).
+    pub model_velocities: [f64; 2],
+}
+
+/// Number of values in a [`Command`].
+pub const COMMAND_SIZE: usize = MUSCLE_COUNT + 4;
+
+impl Command {
+    /// The values in a fixed order: excitations, model angles, model velocities.
+    pub fn to_array(&self) -> [f64; COMMAND_SIZE] {
+        let mut values = [0.0; COMMAND_SIZE];
+        values[..MUSCLE_COUNT].copy_from_slice(&self.excitation);
+        values[MUSCLE_COUNT..MUSCLE_COUNT + 2].copy_from_slice(&self.model_angles);
+        values[MUSCLE_COUNT + 2..].copy_from_slice(&self.model_velocities);
+        values
+    }
+
+    /// The command of [`Command::to_array`]'s values.
+    pub fn from_array(values: &[f64; COMMAND_SIZE]) -> Command {
+        Command {
+            excitation: std::array::from_fn(|m| values[m]),
+            model_angles: [values[MUSCLE_COUNT], values[MUSCLE_COUNT + 1]],
+            model_velocities: [values[MUSCLE_COUNT + 2], values[MUSCLE_COUNT + 3]],
+        }
+    }
+
+    fn is_finite(&self) -> bool {
+        self.excitation
+            .iter()
+            .chain(&self.model_angles)
+            .chain(&self.model_velocities)
+            .all(|v| v.is_finite())
+    }
+
+    /// `self + s·(other − self)`.
+    fn lerp(&self, other: &Command, s: f64) -> Command {
+        let mix = |a: f64, b: f64| a + s * (b - a);
+        Command {
+            excitation: std::array::from_fn(|m| mix(self.excitation[m], other.excitation[m])),
+            model_angles: std::array::from_fn(|k| mix(self.model_angles[k], other.model_angles[k])),
+            model_velocities: std::array::from_fn(|k| {
+                mix(self.model_velocities[k], other.model_velocities[k])
+            }),
+        }
+    }
+}
+
+/// The commands of the last `delay` seconds (and a little more), by time.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DelayLine {
+    /// (time, command), times strictly increasing; never empty.
+    records: VecDeque<(f64, Command)>,
+}
+
+impl DelayLine {
+    /// A line that has carried `command` forever (a settled start), with room
+    /// for `capacity` records so that stepping does not allocate.
+    pub fn settled(time: f64, command: Command, capacity: usize) -> DelayLine {
+        let mut records = VecDeque::with_capacity(capacity.max(2));
+        records.push_back((time, command));
+        DelayLine { records }
+    }
+
+    /// Records `command` at `time`, after the last record (an earlier or
+    /// equal time replaces the records from there: a restarted trajectory).
+    pub fn record(&mut self, time: f64, command: Command) {
+        while self.records.len() > 1 && self.records.back().is_some_and(|r| r.0 >= time) {
+            self.records.pop_back();
+        }
+        if self.records.back().is_some_and(|r| r.0 >= time) {
+            self.records[0] = (time, command);
+        } else {
+            self.records.push_back((time, command));
+        }
+    }
+
+    /// Forgets records no query at or after `time` needs: those before the
+    /// last record at or before `time − delay`.
+    pub fn forget_before(&mut self, time: f64, delay: f64) {
+        let oldest_needed = time - delay;
+        while self.records.len() > 1 && self.records[1].0 <= oldest_needed {
+            self.records.pop_front();
+        }
+    }
+
+    /// Drops the records after `time` (undoing a failed step's records).
+    pub fn truncate_after(&mut self, time: f64) {
+        while self.records.len() > 1 && self.records.back().is_some_and(|r| r.0 > time) {
+            self.records.pop_back();
+        }
+    }
+
+    /// The command sent `delay` seconds before `time`: linear between
+    /// records, the first record before them and the last after them.
+    pub fn at(&self, time: f64, delay: f64) -> Command {
+        let query = time - delay;
+        let after = self.records.partition_point(|r| r.0 <= query);
+        if after == 0 {
+            return self.records[0].1;
+        }
+        if after == self.records.len() {
+            return self.records[after - 1].1;
+        }
+        let (t0, c0) = &self.records[after - 1];
+        let (t1, c1) = &self.records[after];
+        c0.lerp(c1, (query - t0) / (t1 - t0))
+    }
+
+    /// The most recent record.
+    pub fn latest(&self) -> &(f64, Command) {
+        self.records.back().expect("a delay line is never empty")
+    }
+
+    /// True when the line is non-empty, finite and its times increase.
+    pub fn is_valid(&self) -> bool {
+        !self.records.is_empty()
+            && self
+                .records
+                .iter()
+                .all(|(t, c)| t.is_finite() && c.is_finite())
+            && self
+                .records
+                .iter()
+                .zip(self.records.iter().skip(1))
+                .all(|(a, b)| a.0 < b.0)
+    }
+
+    /// Number of records held.
+    pub fn len(&self) -> usize {
+        self.records.len()
+    }
+
+    /// Never true (a line always holds its settled record).
+    pub fn is_empty(&self) -> bool {
+        self.records.is_empty()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn command(value: f64) -> Command {
+        Command {
+            excitation: [value; MUSCLE_COUNT],
+            model_angles: [value, -value],
+            model_velocities: [0.0; 2],
+        }
+    }
+
+    #[test]
+    fn nothing_arrives_before_the_delay_and_all_after() {
+        let mut line = DelayLine::settled(0.0, command(0.0), 8);
+        line.record(0.01, command(1.0));
+        line.record(0.02, command(1.0));
+        assert_eq!(line.at(0.029, 0.025).excitation[0], 0.0);
+        assert_eq!(line.at(0.035, 0.025).excitation[0], 1.0);
+        assert!((line.at(0.03, 0.025).excitation[0] - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn forgetting_keeps_what_later_queries_need() {
+        let mut line = DelayLine::settled(0.0, command(0.0), 8);
+        for k in 1..=10 {
+            line.record(k as f64 * 0.01, command(k as f64));
+        }
+        let before = line.at(0.085, 0.03);
+        line.forget_before(0.08, 0.03);
+        assert_eq!(line.at(0.085, 0.03), before);
+        assert!(line.len() < 11);
+        line.truncate_after(0.07);
+        assert_eq!(line.latest().0, 0.07);
+        assert!(line.is_valid());
+    }
+}

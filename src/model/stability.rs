@@ -1,0 +1,206 @@
+//! Stability of the closed loop at rest: the arm, its controller and the
+//! neural delay linearised about the settled start state, and the growth
+//! rate of its least stable mode.
+//!
+//! The rates are differentiated numerically (central differences) with
+//! respect to the state's live components and to the delayed command; the
+//! pure delay is replaced by a chain of [`DELAY_STAGES`] first-order stages
+//! per command channel (an Erlang-type approximation: its phase lag is
+//! within 1 % of the delay's up to ωd = 2 and its gain falls off above, so
+//! modes much faster than 1/d are judged slightly optimistically; the
+//! simulations over the posture grid check the same configurations in
+//! full). The joints' Coulomb friction is left out: its slope at rest is a
+//! stiction that holds only micro-motions, and keeping it would hide an
+//! oscillation of visible size.
+
+use nalgebra::DMatrix;
+
+use super::arm::Arm;
+use super::delay_line::{Command, DelayLine, COMMAND_SIZE};
+use super::joint::PassiveJoint;
+
+/// Stages of the delay's approximation in the analysis.
+pub const DELAY_STAGES: usize = 8;
+/// Relative size of the finite-difference perturbations.
+const PERTURBATION: f64 = 1.0e-6;
+/// Step (s) whose exponential is squared, and the number of squarings:
+/// a horizon of 0.01·2¹⁴ ≈ 164 s, so the growth rate is resolved to about
+/// ln(10⁶)/164 ≈ 0.08 1/s.
+const GROWTH_STEP: f64 = 0.01;
+const GROWTH_SQUARINGS: usize = 14;
+
+/// The least stable mode of the linearised closed loop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stability {
+    /// Largest real part of the eigenvalues (1/s): negative = stable, and
+    /// every perturbation then decays at least as e^(growth_rate·t).
+    pub growth_rate: f64,
+}
+
+impl Stability {
+    /// The result when the analysis could not be completed (non-finite).
+    pub const UNKNOWN: Stability = Stability {
+        growth_rate: f64::NAN,
+    };
+
+    /// True when every mode decays.
+    pub fn is_stable(&self) -> bool {
+        self.growth_rate < 0.0
+    }
+}
+
+/// The linearised closed loop of `arm` at its current state, assumed at
+/// rest with the delay line settled (as [`Arm::new`] leaves it): the system
+/// matrix over the live state and the delay chain's stages.
+pub fn linearised_system(arm: &Arm) -> DMatrix<f64> {
+    let mut arm = arm.clone();
+    let frictionless = |joint: &PassiveJoint| PassiveJoint {
+        friction_moment: 0.0,
+        ..*joint
+    };
+    let physics = arm.physics();
+    let (elbow, forearm) = (
+        frictionless(&physics.elbow_joint),
+        frictionless(&physics.forearm_joint),
+    );
+    arm.set_joints(elbow, forearm);
+    let parameters = arm.parameters();
+    let live = parameters.live_parts();
+    let delay = parameters.neural_delay;
+    let time = arm.time();
+    let state = *arm.state();
+    let x0 = state.live_components(live);
+    let z0 = arm.delay_line().latest().1.to_array();
+    let nx = x0.len();
+
+    // f(x, z): rates (live components) and the command sent, with z the
+    // command arriving through the delay.
+    let evaluate = |x: &[f64], z: &[f64; COMMAND_SIZE]| {
+        let mut s = state;
+        s.set_live_components(live, x);
+        let line = DelayLine::settled(time - 1.0, Command::from_array(z), 2);
+        let (rate, command) = arm.evaluate(time, &s, &line, None);
+        (rate.live_components(live), command.to_array())
+    };
+    let side: f64 = std::env::var("STAB_SIDE").map(|v| v.parse().unwrap()).unwrap_or(0.0);
+    let step = |v: f64| PERTURBATION * v.abs().max(1.0);
+    let mut a = DMatrix::zeros(nx, nx);
+    let mut c = DMatrix::zeros(COMMAND_SIZE, nx);
+    for j in 0..nx {
+        let h = step(x0[j]);
+        let (mut plus, mut minus) = (x0.clone(), x0.clone());
+        plus[j] += h * (1.0 + side);
+        minus[j] -= h * (1.0 - side);
+        let ((fp, cp), (fm, cm)) = (evaluate(&plus, &z0), evaluate(&minus, &z0));
+        for i in 0..nx {
+            a[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
+        }
+        for i in 0..COMMAND_SIZE {
+            c[(i, j)] = (cp[i] - cm[i]) / (2.0 * h);
+        }
+    }
+    if delay <= 0.0 {
+        // Without a delay the rates use the command at once: A says it all.
+        return a;
+    }
+    let mut b = DMatrix::zeros(nx, COMMAND_SIZE);
+    let mut d = DMatrix::zeros(COMMAND_SIZE, COMMAND_SIZE);
+    for j in 0..COMMAND_SIZE {
+        let h = step(z0[j]);
+        let (mut plus, mut minus) = (z0, z0);
+        plus[j] += h * (1.0 + side);
+        minus[j] -= h * (1.0 - side);
+        let ((fp, cp), (fm, cm)) = (evaluate(&x0, &plus), evaluate(&x0, &minus));
+        for i in 0..nx {
+            b[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
+        }
+        for i in 0..COMMAND_SIZE {
+            d[(i, j)] = (cp[i] - cm[i]) / (2.0 * h);
+        }
+    }
+
+    // Channels the loop uses: read by the rates or by the command.
+    let used: Vec<usize> = (0..COMMAND_SIZE)
+        .filter(|&j| b.column(j).iter().chain(d.column(j).iter()).any(|v| *v != 0.0))
+        .collect();
+    let n = DELAY_STAGES;
+    let stage_rate = n as f64 / delay;
+    let size = nx + used.len() * n;
+    let stage = |k: usize, s: usize| nx + k * n + s;
+    let mut m = DMatrix::zeros(size, size);
+    m.view_mut((0, 0), (nx, nx)).copy_from(&a);
+    for (k, &j) in used.iter().enumerate() {
+        // The rates read the chain's last stage.
+        for i in 0..nx {
+            m[(i, stage(k, n - 1))] += b[(i, j)];
+        }
+        // The first stage follows the command: c_j = C_j·x + D_j·z_delayed.
+        for i in 0..nx {
+            m[(stage(k, 0), i)] += stage_rate * c[(j, i)];
+        }
+        for (l, &jj) in used.iter().enumerate() {
+            m[(stage(k, 0), stage(l, n - 1))] += stage_rate * d[(j, jj)];
+        }
+        for s in 0..n {
+            m[(stage(k, s), stage(k, s))] -= stage_rate;
+            if s > 0 {
+                m[(stage(k, s), stage(k, s - 1))] += stage_rate;
+            }
+        }
+    }
+    m
+}
+
+/// The stability of `arm`'s closed loop at its current (settled) state.
+pub fn analyse(arm: &Arm) -> Stability {
+    let system = without_constant_states(linearised_system(arm));
+    if let Ok(path) = std::env::var("STABILITY_DUMP") {
+        let mut out = String::new();
+        for i in 0..system.nrows() {
+            for j in 0..system.ncols() {
+                out += &format!("{:e} ", system[(i, j)]);
+            }
+            out += "\n";
+        }
+        let _ = std::fs::write(path, out);
+    }
+    growth_of(&system)
+}
+
+/// The system without the states whose rates are identically zero (parts a
+/// switched-off feature leaves constant): their eigenvalue 0 is no motion.
+fn without_constant_states(system: DMatrix<f64>) -> DMatrix<f64> {
+    let moving: Vec<usize> = (0..system.nrows())
+        .filter(|&i| system.row(i).iter().any(|v| *v != 0.0))
+        .collect();
+    DMatrix::from_fn(moving.len(), moving.len(), |i, j| {
+        system[(moving[i], moving[j])]
+    })
+}
+
+/// The largest real part of the eigenvalues of `system` (1/s), from the
+/// growth of ‖exp(system·T)‖ over a long horizon T (repeated squaring of
+/// the exponential of a short step, renormalised each time): ln‖e^{MT}‖/T
+/// tends to it, off by ln(condition)/T for a non-normal M. Unlike a QR
+/// eigenvalue iteration it cannot fail to converge.
+fn growth_of(system: &DMatrix<f64>) -> Stability {
+    if !system.iter().all(|v| v.is_finite()) {
+        return Stability::UNKNOWN;
+    }
+    let mut power = (system * GROWTH_STEP).exp();
+    let mut log_scale = 0.0;
+    let mut horizon = GROWTH_STEP;
+    for _ in 0..GROWTH_SQUARINGS {
+        let squared = &power * &power;
+        let norm = squared.norm();
+        if !(norm.is_finite() && norm > 0.0) {
+            return Stability::UNKNOWN;
+        }
+        power = squared / norm;
+        log_scale = 2.0 * log_scale + norm.ln();
+        horizon *= 2.0;
+    }
+    Stability {
+        growth_rate: log_scale / horizon,
+    }
+}
