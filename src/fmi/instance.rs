@@ -259,7 +259,8 @@ impl Instance {
                 if status == fmi2Status::fmi2Warning {
                     self.logger.warning(status, &message);
                 } else {
-                    self.logger.log(status, super::Category::StatusWarning, &message);
+                    self.logger
+                        .log(status, super::Category::StatusWarning, &message);
                 }
                 status
             }

@@ -5,10 +5,10 @@ use std::cell::OnceCell;
 use serde::{Deserialize, Serialize};
 
 use super::activation::{activation_rate, excitation_for};
+use super::controller::voluntary::TARGET_FILTER_TIME;
 use super::controller::{
-    active_states_for, desired_acceleration, excitations, pid_output, smooth_excitations, soft_limit,
-    DesiredMotion,
-    PidOutput, ServoInput,
+    desired_acceleration, excitations, pid_output, soft_limit, target_velocity, Allocation,
+    DesiredMotion, PidOutput, ServoInput,
 };
 use super::delay_line::{Command, DelayLine};
 use super::dynamics::{forearm_axis, gravity_energy, kinetic_energy};
@@ -264,8 +264,12 @@ impl Arm {
         state.forearm_angle = rest.forearm_angle;
         state.model.elbow_angle = rest.elbow_angle;
         state.model.forearm_angle = rest.forearm_angle;
+        let (elbow_target, forearm_target) = self.clamped_targets();
+        state.model.elbow_target_estimate = elbow_target;
+        state.model.forearm_target_estimate = forearm_target;
+        let allocation = self.holding_allocation(&rest);
+        let held = allocation.active(0.0, 0.0);
         let voluntary = if human {
-            let held = self.holding_active_states(&rest);
             state.model.active_state = held;
             held.map(|a| soft_limit(a, p.human_max_excitation, self.knee()))
         } else {
@@ -274,7 +278,7 @@ impl Arm {
         let cocontraction = self.inputs.cocontraction;
         let command = |outputs: (f64, f64)| -> [f64; MUSCLE_COUNT] {
             let feedback = if human {
-                smooth_excitations(outputs.0, outputs.1)
+                feedback_excitations(&allocation, &held, outputs.0, outputs.1)
             } else {
                 excitations(outputs.0, outputs.1, cocontraction)
             };
@@ -302,7 +306,8 @@ impl Arm {
                 0.0
             }
         };
-        state.elbow_error_integral = integral(outputs.0, elbow_gains.kp, elbow_gains.ki, elbow_error);
+        state.elbow_error_integral =
+            integral(outputs.0, elbow_gains.kp, elbow_gains.ki, elbow_error);
         state.forearm_error_integral =
             integral(outputs.1, forearm_gains.kp, forearm_gains.ki, forearm_error);
         state.elbow_filtered_error = elbow_error;
@@ -371,15 +376,15 @@ impl Arm {
         outputs
     }
 
-    /// The internal model's active states that hold `rest` (0–1).
-    fn holding_active_states(&self, rest: &JointMotion) -> [f64; MUSCLE_COUNT] {
+    /// The internal model's allocation for holding `rest`.
+    fn holding_allocation(&self, rest: &JointMotion) -> Allocation {
         let still = |angle: f64| DesiredMotion {
             angle,
             velocity: 0.0,
             acceleration: 0.0,
         };
         let p = &self.parameters;
-        active_states_for(
+        Allocation::new(
             &self.physics,
             p.shoulder_flexion,
             p.muscle_strength_scale,
@@ -751,15 +756,20 @@ impl Arm {
     /// accelerations, turned by the internal model into active states, and
     /// into the excitations that bring the model's active states there
     /// (inverted activation dynamics), softly limited.
-    fn voluntary_command(&self, state: &State, rate: &mut State) -> [f64; MUSCLE_COUNT] {
+    fn voluntary_command(
+        &self,
+        state: &State,
+        rate: &mut State,
+    ) -> ([f64; MUSCLE_COUNT], [f64; MUSCLE_COUNT], Allocation) {
         let p = &self.parameters;
         let model = &state.model;
         let motion = model.joint_motion();
         let (elbow_target, forearm_target) = self.clamped_targets();
         let knee = self.knee();
-        let servo = |accelerations: (f64, f64)| -> [f64; MUSCLE_COUNT] {
-            let input = |target, angle, velocity, acceleration| ServoInput {
+        let servo = |accelerations: (f64, f64)| -> Allocation {
+            let input = |target, estimate, angle, velocity, acceleration| ServoInput {
                 target,
+                target_velocity: target_velocity(target, estimate),
                 angle,
                 velocity,
                 acceleration,
@@ -768,6 +778,7 @@ impl Arm {
                 &p.human_servo_elbow,
                 &input(
                     elbow_target,
+                    model.elbow_target_estimate,
                     motion.elbow_angle,
                     motion.elbow_velocity,
                     accelerations.0,
@@ -778,13 +789,14 @@ impl Arm {
                 &p.human_servo_forearm,
                 &input(
                     forearm_target,
+                    model.forearm_target_estimate,
                     motion.forearm_angle,
                     motion.forearm_velocity,
                     accelerations.1,
                 ),
                 p.human_prediction_time,
             );
-            active_states_for(
+            Allocation::new(
                 &self.physics,
                 p.shoulder_flexion,
                 p.muscle_strength_scale,
@@ -813,10 +825,13 @@ impl Arm {
             )
         };
         let command;
+        let allocation;
+        let wanted;
         let model_motion = if p.activation_dynamics_enabled {
             let active = model.active_state.map(|a| a.clamp(0.0, 1.0));
             let moving = model_response(&active);
-            let wanted = servo((moving.elbow_acceleration, moving.forearm_acceleration));
+            allocation = servo((moving.elbow_acceleration, moving.forearm_acceleration));
+            wanted = allocation.active(0.0, 0.0);
             command = std::array::from_fn(|m| {
                 let rate_wanted = (wanted[m] - active[m]) / p.human_activation_tracking_time;
                 let u = excitation_for(
@@ -837,15 +852,20 @@ impl Arm {
             }
             moving
         } else {
-            let wanted = servo((0.0, 0.0));
+            allocation = servo((0.0, 0.0));
+            wanted = allocation.active(0.0, 0.0);
             command = wanted.map(|a| soft_limit(a, p.human_max_excitation, knee));
             model_response(&command)
         };
+        rate.model.elbow_target_estimate =
+            (elbow_target - model.elbow_target_estimate) / TARGET_FILTER_TIME;
+        rate.model.forearm_target_estimate =
+            (forearm_target - model.forearm_target_estimate) / TARGET_FILTER_TIME;
         rate.model.elbow_angle = model.elbow_velocity;
         rate.model.forearm_angle = model.forearm_velocity;
         rate.model.elbow_velocity = model_motion.elbow_acceleration;
         rate.model.forearm_velocity = model_motion.forearm_acceleration;
-        command
+        (command, wanted, allocation)
     }
 
     /// Rates of change of the whole state at `time`, with the commands of
@@ -868,13 +888,17 @@ impl Arm {
         // ago − angle).
         let (elbow_gains, forearm_gains) = self.feedback_gains();
         let options = p.pid_options();
-        let (voluntary, references) = match p.controller_mode {
+        let (voluntary, references, allocation) = match p.controller_mode {
             ControllerMode::Paper => {
                 let (elbow_target, forearm_target) = self.clamped_targets();
-                ([0.0; MUSCLE_COUNT], [(elbow_target, 0.0), (forearm_target, 0.0)])
+                (
+                    [0.0; MUSCLE_COUNT],
+                    [(elbow_target, 0.0), (forearm_target, 0.0)],
+                    None,
+                )
             }
             ControllerMode::Human => {
-                let voluntary = self.voluntary_command(state, &mut rate);
+                let (voluntary, wanted, allocation) = self.voluntary_command(state, &mut rate);
                 let m = &state.model;
                 let (angles, velocities) = match &delayed {
                     Some(c) => (c.model_angles, c.model_velocities),
@@ -886,6 +910,7 @@ impl Arm {
                 (
                     voluntary,
                     [(angles[0], velocities[0]), (angles[1], velocities[1])],
+                    Some((wanted, allocation)),
                 )
             }
         };
@@ -925,8 +950,15 @@ impl Arm {
                 forearm_pid.output,
                 self.inputs.cocontraction,
             ),
-            // Human mode's co-contraction is in its voluntary command.
-            ControllerMode::Human => smooth_excitations(elbow_pid.output, forearm_pid.output),
+            // Human mode: the feedback's moment demands, allocated as the
+            // internal model allocates the voluntary ones (co-contraction
+            // is in the voluntary command).
+            ControllerMode::Human => match &allocation {
+                Some((wanted, allocation)) => {
+                    feedback_excitations(allocation, wanted, elbow_pid.output, forearm_pid.output)
+                }
+                None => [0.0; MUSCLE_COUNT],
+            },
         };
         let excitation: [f64; MUSCLE_COUNT] =
             std::array::from_fn(|m| (voluntary[m] + feedback[m]).clamp(0.0, 1.0));
@@ -1000,6 +1032,22 @@ impl Arm {
     pub fn rates(&self, time: f64, state: &State, report: Option<&mut Outputs>) -> State {
         self.evaluate(time, state, &self.delay_line, report).0
     }
+}
+
+/// Human mode's feedback excitations: the PID outputs as moment demands
+/// (times [`Allocation::feedback_moment_scale`]) allocated with the
+/// voluntary ones, minus the voluntary allocation `wanted` (so a demand
+/// raises the agonists and lowers the antagonists, as the paper's signed sum
+/// does).
+fn feedback_excitations(
+    allocation: &Allocation,
+    wanted: &[f64; MUSCLE_COUNT],
+    elbow_output: f64,
+    forearm_output: f64,
+) -> [f64; MUSCLE_COUNT] {
+    let (elbow_scale, forearm_scale) = allocation.feedback_moment_scale();
+    let with = allocation.active(elbow_output * elbow_scale, forearm_output * forearm_scale);
+    std::array::from_fn(|m| with[m] - wanted[m])
 }
 
 /// The two joint motions the end stops are checked at.

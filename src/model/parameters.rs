@@ -130,23 +130,23 @@ impl Default for Parameters {
             controller_adapt_gains: true,
             human_max_excitation: 0.9,
             human_activation_tracking_time: 0.01,
-            human_prediction_time: 0.02,
+            human_prediction_time: 0.05,
             human_servo_elbow: ServoGains {
-                position_gain: 12.0,
-                velocity_gain: 25.0,
-                positive_acceleration: 150.0,
+                position_gain: 30.0,
+                velocity_gain: 60.0,
+                positive_acceleration: 400.0,
                 negative_acceleration: 40.0,
             },
             human_servo_forearm: ServoGains {
-                position_gain: 15.0,
-                velocity_gain: 30.0,
-                positive_acceleration: 100.0,
-                negative_acceleration: 100.0,
+                position_gain: 50.0,
+                velocity_gain: 150.0,
+                positive_acceleration: 3000.0,
+                negative_acceleration: 3000.0,
             },
             human_pid_elbow: PidGains {
-                kp: 0.3,
-                ki: 0.6,
-                kd: 0.03,
+                kp: 0.5,
+                ki: 1.5,
+                kd: 0.05,
             },
             human_pid_forearm: PidGains {
                 kp: 0.5,
@@ -333,8 +333,16 @@ impl Parameters {
             let names = super::controller::voluntary::servo_variable_names(dof);
             check(names[0], servo.position_gain, ranges::HUMAN_SERVO_GAIN)?;
             check(names[1], servo.velocity_gain, ranges::HUMAN_SERVO_GAIN)?;
-            check(names[2], servo.positive_acceleration, ranges::HUMAN_ACCELERATION)?;
-            check(names[3], servo.negative_acceleration, ranges::HUMAN_ACCELERATION)?;
+            check(
+                names[2],
+                servo.positive_acceleration,
+                ranges::HUMAN_ACCELERATION,
+            )?;
+            check(
+                names[3],
+                servo.negative_acceleration,
+                ranges::HUMAN_ACCELERATION,
+            )?;
         }
         check(
             "human.reflex_cocontraction_gain",

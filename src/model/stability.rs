@@ -82,7 +82,9 @@ pub fn linearised_system(arm: &Arm) -> DMatrix<f64> {
         let (rate, command) = arm.evaluate(time, &s, &line, None);
         (rate.live_components(live), command.to_array())
     };
-    let side: f64 = std::env::var("STAB_SIDE").map(|v| v.parse().unwrap()).unwrap_or(0.0);
+    let side: f64 = std::env::var("STAB_SIDE")
+        .map(|v| v.parse().unwrap())
+        .unwrap_or(0.0);
     let step = |v: f64| PERTURBATION * v.abs().max(1.0);
     let mut a = DMatrix::zeros(nx, nx);
     let mut c = DMatrix::zeros(COMMAND_SIZE, nx);
@@ -121,7 +123,12 @@ pub fn linearised_system(arm: &Arm) -> DMatrix<f64> {
 
     // Channels the loop uses: read by the rates or by the command.
     let used: Vec<usize> = (0..COMMAND_SIZE)
-        .filter(|&j| b.column(j).iter().chain(d.column(j).iter()).any(|v| *v != 0.0))
+        .filter(|&j| {
+            b.column(j)
+                .iter()
+                .chain(d.column(j).iter())
+                .any(|v| *v != 0.0)
+        })
         .collect();
     let n = DELAY_STAGES;
     let stage_rate = n as f64 / delay;

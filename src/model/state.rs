@@ -42,6 +42,10 @@ pub struct InternalModelState {
     pub forearm_velocity: f64,
     /// Active state of each of the model's muscles (1), with activation dynamics.
     pub active_state: [f64; MUSCLE_COUNT],
+    /// The specified angles low-pass filtered (rad): the servo's causal
+    /// estimate of how fast the specified angles move.
+    pub elbow_target_estimate: f64,
+    pub forearm_target_estimate: f64,
 }
 
 impl InternalModelState {
@@ -59,7 +63,7 @@ impl InternalModelState {
 /// Which optional parts of the state evolve. A part that does not (its
 /// dynamics switched off) has rate 0 and keeps its value, so the integrator
 /// skips it: the paper's configuration evolves 8 of the 39 components, the
-/// default (human mode, activation dynamics) 8 + 9 + 13.
+/// default (human mode, activation dynamics) 8 + 9 + 15.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct LiveParts {
     /// `active_state` (activation dynamics on).
@@ -108,9 +112,22 @@ impl State {
             f(&mut model.elbow_velocity, other.elbow_velocity);
             f(&mut model.forearm_angle, other.forearm_angle);
             f(&mut model.forearm_velocity, other.forearm_velocity);
+            f(
+                &mut model.elbow_target_estimate,
+                other.elbow_target_estimate,
+            );
+            f(
+                &mut model.forearm_target_estimate,
+                other.forearm_target_estimate,
+            );
         }
         if live.model_active_state {
-            for (a, b) in self.model.active_state.iter_mut().zip(other.model.active_state) {
+            for (a, b) in self
+                .model
+                .active_state
+                .iter_mut()
+                .zip(other.model.active_state)
+            {
                 f(a, b);
             }
         }
@@ -173,6 +190,8 @@ impl State {
                 forearm_angle: 0.0,
                 forearm_velocity: 0.0,
                 active_state: [0.0; MUSCLE_COUNT],
+                elbow_target_estimate: 0.0,
+                forearm_target_estimate: 0.0,
             },
         }
     }

@@ -33,13 +33,200 @@ pub struct DesiredMotion {
     pub acceleration: f64,
 }
 
-/// The active state (0–1) of each muscle for the desired motion, on top of
-/// the co-contraction level every muscle holds (whose net moment the model
-/// knows too): each elbow group shares its part of the moment still needed
-/// at one common level (as the paper's groups do); the pronation moment
-/// still missing, after the side effect of those groups (biceps supinates,
-/// PT pronates), comes from the pure pronator (PT) or supinator (SUP), so
-/// biceps is not switched off to hold the forearm.
+/// What the internal model knows at one pose and motion: each muscle's
+/// moments at full activation, the co-contraction baseline, and the moments
+/// the desired motion still needs from the muscles. [`Allocation::active`]
+/// turns needed moments into active states; the human mode's feedback uses
+/// the same allocation for its moment demands, so that a reflex acting on
+/// one joint does not disturb the other (the biceps' supination is
+/// balanced at once, as in the voluntary command).
+#[derive(Debug, Clone, Copy)]
+pub struct Allocation {
+    active_moments: [(f64, f64); MUSCLE_COUNT],
+    baseline: [f64; MUSCLE_COUNT],
+    elbow_needed: f64,
+    forearm_needed: f64,
+    flexor_capacity: f64,
+    extensor_capacity: f64,
+    pronator_capacity: f64,
+    elbow_tone: f64,
+    forearm_tone: f64,
+    flexor_room: f64,
+    extensor_room: f64,
+}
+
+impl Allocation {
+    /// The allocation for the desired motion of both joints, on top of the
+    /// co-contraction level (balanced: see below).
+    pub fn new(
+        physics: &Physics,
+        shoulder_flexion: f64,
+        strength_scale: f64,
+        cocontraction: f64,
+        elbow: &DesiredMotion,
+        forearm: &DesiredMotion,
+    ) -> Self {
+        let segments = &physics.segments;
+        let (elbow_inertia, _) = segments.elbow_inertia(forearm.angle);
+        let (gravity, _) = external_moments(
+            segments,
+            shoulder_flexion + elbow.angle,
+            &[0.0; 3],
+            &[0.0; 3],
+            &[0.0; 3],
+        );
+        let mut elbow_needed = elbow_inertia * elbow.acceleration
+            - gravity
+            - physics.elbow_joint.moment(elbow.angle, elbow.velocity);
+        let mut forearm_needed = segments.forearm_axial_inertia * forearm.acceleration
+            - physics
+                .forearm_joint
+                .moment(forearm.angle, forearm.velocity);
+
+        // Moments of each muscle's active force at full activation and of its
+        // passive force, at the desired pose and speed.
+        let mut active_moments = [(0.0, 0.0); MUSCLE_COUNT];
+        let paths = physics
+            .paths()
+            .at_pose(&Pose::new(elbow.angle, forearm.angle));
+        let mut passive_moments = [(0.0, 0.0); MUSCLE_COUNT];
+        for (m, (muscle, path)) in physics.muscles().iter().zip(&paths).enumerate() {
+            let velocity = -(path.elbow_moment_arm * elbow.velocity
+                + path.forearm_moment_arm * forearm.velocity);
+            let (_, _, tension) = tension_parts(muscle, path.length, velocity, strength_scale);
+            let (active, passive) = (tension.active_at_full_activation, tension.passive);
+            active_moments[m] = (
+                active * path.elbow_moment_arm,
+                active * path.forearm_moment_arm,
+            );
+            passive_moments[m] = (
+                passive * path.elbow_moment_arm,
+                passive * path.forearm_moment_arm,
+            );
+        }
+        let capacity = |sign: f64| -> f64 {
+            (0..MUSCLE_COUNT)
+                .filter(|&m| MUSCLE_ROLES[m].elbow * sign > 0.0)
+                .map(|m| active_moments[m].0.abs())
+                .sum()
+        };
+        let (flexor_capacity, extensor_capacity) = (capacity(1.0), capacity(-1.0));
+
+        // Balanced co-contraction: the weaker elbow group works at the given
+        // level, the stronger at the level whose moment cancels it (equal
+        // excitation would flex: the flexors are about twice as strong).
+        let weaker = flexor_capacity.min(extensor_capacity);
+        let group_share = |c: f64| if c > 0.0 { weaker / c } else { 0.0 };
+        let mut baseline: [f64; MUSCLE_COUNT] =
+            std::array::from_fn(|m| match MUSCLE_ROLES[m].elbow {
+                r if r > 0.0 => cocontraction * group_share(flexor_capacity),
+                r if r < 0.0 => cocontraction * group_share(extensor_capacity),
+                _ => cocontraction,
+            });
+        // The supinator co-contracts only as far as the others' baseline
+        // pronation moment leaves room (the biceps already supinates).
+        let sup = MuscleId::SUP.index();
+        let others_pronation: f64 = (0..MUSCLE_COUNT)
+            .filter(|&m| m != sup)
+            .map(|m| baseline[m] * active_moments[m].1)
+            .sum();
+        let supinator_capacity = active_moments[sup].1.abs();
+        if supinator_capacity > 0.0 {
+            baseline[sup] = (others_pronation / supinator_capacity).clamp(0.0, cocontraction);
+        }
+        for m in 0..MUSCLE_COUNT {
+            elbow_needed -= passive_moments[m].0 + baseline[m] * active_moments[m].0;
+            forearm_needed -= passive_moments[m].1 + baseline[m] * active_moments[m].1;
+        }
+        let pt = MuscleId::PT.index();
+        let pronator_capacity = active_moments[pt].1.abs();
+        let room = |m: usize| 1.0 - baseline[m];
+        let group_room = |sign: f64| {
+            (0..MUSCLE_COUNT)
+                .filter(|&m| MUSCLE_ROLES[m].elbow * sign > 0.0)
+                .map(room)
+                .fold(1.0, f64::min)
+        };
+        Allocation {
+            active_moments,
+            baseline,
+            elbow_needed,
+            forearm_needed,
+            flexor_capacity,
+            extensor_capacity,
+            pronator_capacity,
+            elbow_tone: 2.0 * RESTING_TONE * weaker,
+            forearm_tone: 2.0 * RESTING_TONE * pronator_capacity.min(supinator_capacity),
+            flexor_room: group_room(1.0),
+            extensor_room: group_room(-1.0),
+        }
+    }
+
+    /// Moment (N·m) per unit of a feedback signal at each joint: the weaker
+    /// group's capacity at the elbow, PT's at the forearm.
+    pub fn feedback_moment_scale(&self) -> (f64, f64) {
+        (
+            self.flexor_capacity.min(self.extensor_capacity),
+            self.pronator_capacity,
+        )
+    }
+
+    /// The active state (0–1) of each muscle that gives the desired motion's
+    /// moments plus `extra_elbow` and `extra_forearm` (N·m): each elbow
+    /// group at a common level (as in the paper's groups), the needed
+    /// moment handed over smoothly between them (both keep a resting tone
+    /// where it is zero); then the pronation moment still missing after the
+    /// groups' side effect (biceps supinates, PT pronates), handed over
+    /// smoothly between PT and SUP. The correctors' own elbow moment (PT
+    /// flexes) is fed back to the groups in a few sweeps, so the moments
+    /// balance to rounding.
+    pub fn active(&self, extra_elbow: f64, extra_forearm: f64) -> [f64; MUSCLE_COUNT] {
+        let (pt, sup) = (MuscleId::PT.index(), MuscleId::SUP.index());
+        let moments = &self.active_moments;
+        let baseline = &self.baseline;
+        let level = |moment: f64, capacity: f64, room: f64| {
+            if capacity > 0.0 {
+                (moment / capacity).min(room)
+            } else {
+                0.0
+            }
+        };
+        let supinator_capacity = moments[sup].1.abs();
+        let elbow_needed = self.elbow_needed + extra_elbow;
+        let forearm_needed = self.forearm_needed + extra_forearm;
+        let mut corrector_moment = 0.0;
+        let mut active = *baseline;
+        for _ in 0..BALANCE_SWEEPS {
+            let (flexion, extension) =
+                smooth_split(elbow_needed - corrector_moment, self.elbow_tone);
+            let (flexor_level, extensor_level) = (
+                level(flexion, self.flexor_capacity, self.flexor_room),
+                level(extension, self.extensor_capacity, self.extensor_room),
+            );
+            active = std::array::from_fn(|m| match MUSCLE_ROLES[m].elbow {
+                r if r > 0.0 => baseline[m] + flexor_level,
+                r if r < 0.0 => baseline[m] + extensor_level,
+                _ => baseline[m],
+            });
+            let side_effect: f64 = (0..MUSCLE_COUNT)
+                .map(|m| (active[m] - baseline[m]) * moments[m].1)
+                .sum();
+            let (pronation, supination) =
+                smooth_split(forearm_needed - side_effect, self.forearm_tone);
+            let (pronator_extra, supinator_extra) = (
+                level(pronation, self.pronator_capacity, 1.0 - active[pt]),
+                level(supination, supinator_capacity, 1.0 - active[sup]),
+            );
+            active[pt] += pronator_extra;
+            active[sup] += supinator_extra;
+            corrector_moment = pronator_extra * moments[pt].0 + supinator_extra * moments[sup].0;
+        }
+        active
+    }
+}
+
+/// The active state (0–1) of each muscle for the desired motion (see
+/// [`Allocation`]).
 pub fn active_states_for(
     physics: &Physics,
     shoulder_flexion: f64,
@@ -48,129 +235,13 @@ pub fn active_states_for(
     elbow: &DesiredMotion,
     forearm: &DesiredMotion,
 ) -> [f64; MUSCLE_COUNT] {
-    let segments = &physics.segments;
-    let (elbow_inertia, _) = segments.elbow_inertia(forearm.angle);
-    let (gravity, _) = external_moments(
-        segments,
-        shoulder_flexion + elbow.angle,
-        &[0.0; 3],
-        &[0.0; 3],
-        &[0.0; 3],
-    );
-    let mut elbow_needed = elbow_inertia * elbow.acceleration
-        - gravity
-        - physics.elbow_joint.moment(elbow.angle, elbow.velocity);
-    let mut forearm_needed = segments.forearm_axial_inertia * forearm.acceleration
-        - physics
-            .forearm_joint
-            .moment(forearm.angle, forearm.velocity);
-
-    // Moments of each muscle's active force at full activation and of its
-    // passive force, at the desired pose and speed.
-    let mut active_moments = [(0.0, 0.0); MUSCLE_COUNT];
-    let paths = physics
-        .paths()
-        .at_pose(&Pose::new(elbow.angle, forearm.angle));
-    let mut passive_moments = [(0.0, 0.0); MUSCLE_COUNT];
-    for (m, (muscle, path)) in physics.muscles().iter().zip(&paths).enumerate() {
-        let velocity =
-            -(path.elbow_moment_arm * elbow.velocity + path.forearm_moment_arm * forearm.velocity);
-        let (_, _, tension) = tension_parts(muscle, path.length, velocity, strength_scale);
-        let (active, passive) = (tension.active_at_full_activation, tension.passive);
-        active_moments[m] = (
-            active * path.elbow_moment_arm,
-            active * path.forearm_moment_arm,
-        );
-        passive_moments[m] = (
-            passive * path.elbow_moment_arm,
-            passive * path.forearm_moment_arm,
-        );
-    }
-    let capacity = |sign: f64| -> f64 {
-        (0..MUSCLE_COUNT)
-            .filter(|&m| MUSCLE_ROLES[m].elbow * sign > 0.0)
-            .map(|m| active_moments[m].0.abs())
-            .sum()
-    };
-    let (flexor_capacity, extensor_capacity) = (capacity(1.0), capacity(-1.0));
-
-    // Balanced co-contraction: the weaker elbow group works at the given
-    // level, the stronger at the level whose moment cancels it (equal
-    // excitation would flex: the flexors are about twice as strong).
-    let weaker = flexor_capacity.min(extensor_capacity);
-    let group_share = |c: f64| if c > 0.0 { weaker / c } else { 0.0 };
-    let mut baseline: [f64; MUSCLE_COUNT] = std::array::from_fn(|m| match MUSCLE_ROLES[m].elbow {
-        r if r > 0.0 => cocontraction * group_share(flexor_capacity),
-        r if r < 0.0 => cocontraction * group_share(extensor_capacity),
-        _ => cocontraction,
-    });
-    // The supinator co-contracts only as far as the others' baseline
-    // pronation moment leaves room (the biceps already supinates).
-    let sup = MuscleId::SUP.index();
-    let others_pronation: f64 = (0..MUSCLE_COUNT)
-        .filter(|&m| m != sup)
-        .map(|m| baseline[m] * active_moments[m].1)
-        .sum();
-    let supinator_capacity = active_moments[sup].1.abs();
-    if supinator_capacity > 0.0 {
-        baseline[sup] = (others_pronation / supinator_capacity).clamp(0.0, cocontraction);
-    }
-    for m in 0..MUSCLE_COUNT {
-        elbow_needed -= passive_moments[m].0 + baseline[m] * active_moments[m].0;
-        forearm_needed -= passive_moments[m].1 + baseline[m] * active_moments[m].1;
-    }
-
-    // Each elbow group at a common level (as in the paper's groups), the
-    // needed moment handed over smoothly between them (both keep a resting
-    // tone where it is zero); then the pronation moment still missing after
-    // the groups' side effect (biceps supinates, PT pronates), handed over
-    // smoothly between PT and SUP. The correctors' own elbow moment (PT
-    // flexes) is fed back to the groups in a few sweeps, so the motion's
-    // moments balance to rounding.
-    let pt = MuscleId::PT.index();
-    let pronator_capacity = active_moments[pt].1.abs();
-    let level = |moment: f64, capacity: f64, room: f64| {
-        if capacity > 0.0 {
-            (moment / capacity).min(room)
-        } else {
-            0.0
-        }
-    };
-    let elbow_tone = 2.0 * RESTING_TONE * weaker;
-    let forearm_tone = 2.0 * RESTING_TONE * pronator_capacity.min(supinator_capacity);
-    let room = |m: usize| 1.0 - baseline[m];
-    let first_room = |sign: f64| {
-        (0..MUSCLE_COUNT)
-            .filter(|&m| MUSCLE_ROLES[m].elbow * sign > 0.0)
-            .map(room)
-            .fold(1.0, f64::min)
-    };
-    let (flexor_room, extensor_room) = (first_room(1.0), first_room(-1.0));
-    let mut corrector_moment = 0.0;
-    let mut active = baseline;
-    for _ in 0..BALANCE_SWEEPS {
-        let (flexion, extension) = smooth_split(elbow_needed - corrector_moment, elbow_tone);
-        let (flexor_level, extensor_level) = (
-            level(flexion, flexor_capacity, flexor_room),
-            level(extension, extensor_capacity, extensor_room),
-        );
-        active = std::array::from_fn(|m| match MUSCLE_ROLES[m].elbow {
-            r if r > 0.0 => baseline[m] + flexor_level,
-            r if r < 0.0 => baseline[m] + extensor_level,
-            _ => baseline[m],
-        });
-        let side_effect: f64 = (0..MUSCLE_COUNT)
-            .map(|m| (active[m] - baseline[m]) * active_moments[m].1)
-            .sum();
-        let (pronation, supination) = smooth_split(forearm_needed - side_effect, forearm_tone);
-        let (pronator_extra, supinator_extra) = (
-            level(pronation, pronator_capacity, 1.0 - active[pt]),
-            level(supination, supinator_capacity, 1.0 - active[sup]),
-        );
-        active[pt] += pronator_extra;
-        active[sup] += supinator_extra;
-        corrector_moment =
-            pronator_extra * active_moments[pt].0 + supinator_extra * active_moments[sup].0;
-    }
-    active
+    Allocation::new(
+        physics,
+        shoulder_flexion,
+        strength_scale,
+        cocontraction,
+        elbow,
+        forearm,
+    )
+    .active(0.0, 0.0)
 }

@@ -42,10 +42,27 @@ pub fn servo_variable_names(dof: &str) -> [&'static str; 4] {
     }
 }
 
+/// Time constant (s) of the filter whose lag estimates the specified
+/// angle's velocity.
+pub const TARGET_FILTER_TIME: f64 = 0.05;
+/// Lag (rad) beyond which the target is taken to have jumped rather than
+/// moved: the estimate's weight is exp(−(lag/this)²), so a smoothly moving
+/// target (lag = velocity·T, 0.06 rad at 1.26 rad/s) is followed nearly
+/// without lag while a step adds no velocity of its own.
+pub const TARGET_JUMP_LAG: f64 = 0.15;
+
+/// The specified angle's velocity estimated from its filtered value (rad/s).
+pub fn target_velocity(target: f64, estimate: f64) -> f64 {
+    let lag = target - estimate;
+    lag / TARGET_FILTER_TIME * (-(lag / TARGET_JUMP_LAG).powi(2)).exp()
+}
+
 /// The joint's motion as the servo sees it (rad, rad/s, rad/s²).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ServoInput {
     pub target: f64,
+    /// Estimated velocity of the target (rad/s).
+    pub target_velocity: f64,
     pub angle: f64,
     pub velocity: f64,
     pub acceleration: f64,
@@ -66,7 +83,7 @@ pub fn desired_acceleration(gains: &ServoGains, input: &ServoInput, prediction_t
     };
     let distance = remaining.abs();
     let speed = (gains.position_gain * distance).min((2.0 * deceleration * distance).sqrt());
-    (gains.velocity_gain * (remaining.signum() * speed - velocity))
+    (gains.velocity_gain * (input.target_velocity + remaining.signum() * speed - velocity))
         .clamp(-gains.negative_acceleration, gains.positive_acceleration)
 }
 
@@ -96,6 +113,7 @@ mod tests {
         };
         let at_rest = ServoInput {
             target: 1.0,
+            target_velocity: 0.0,
             angle: 1.0,
             velocity: 0.0,
             acceleration: 0.0,
@@ -105,6 +123,7 @@ mod tests {
         let distance: f64 = 0.5;
         let on_curve = ServoInput {
             target: 1.0,
+            target_velocity: 0.0,
             angle: 1.0 - distance,
             velocity: (2.0 * 50.0 * distance).sqrt(),
             acceleration: 0.0,
@@ -116,7 +135,10 @@ mod tests {
     fn the_soft_limit_is_smooth_and_bounded() {
         assert_eq!(soft_limit(0.3, 0.9, 0.2), 0.3);
         assert!(soft_limit(5.0, 0.9, 0.2) < 0.9);
-        let (a, b) = (soft_limit(0.7 - 1e-9, 0.9, 0.2), soft_limit(0.7 + 1e-9, 0.9, 0.2));
+        let (a, b) = (
+            soft_limit(0.7 - 1e-9, 0.9, 0.2),
+            soft_limit(0.7 + 1e-9, 0.9, 0.2),
+        );
         assert!(((b - a) / 2e-9 - 1.0).abs() < 1e-5);
     }
 }
