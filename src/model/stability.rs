@@ -82,17 +82,14 @@ pub fn linearised_system(arm: &Arm) -> DMatrix<f64> {
         let (rate, command) = arm.evaluate(time, &s, &line, None);
         (rate.live_components(live), command.to_array())
     };
-    let side: f64 = std::env::var("STAB_SIDE")
-        .map(|v| v.parse().unwrap())
-        .unwrap_or(0.0);
     let step = |v: f64| PERTURBATION * v.abs().max(1.0);
     let mut a = DMatrix::zeros(nx, nx);
     let mut c = DMatrix::zeros(COMMAND_SIZE, nx);
     for j in 0..nx {
         let h = step(x0[j]);
         let (mut plus, mut minus) = (x0.clone(), x0.clone());
-        plus[j] += h * (1.0 + side);
-        minus[j] -= h * (1.0 - side);
+        plus[j] += h;
+        minus[j] -= h;
         let ((fp, cp), (fm, cm)) = (evaluate(&plus, &z0), evaluate(&minus, &z0));
         for i in 0..nx {
             a[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
@@ -110,8 +107,8 @@ pub fn linearised_system(arm: &Arm) -> DMatrix<f64> {
     for j in 0..COMMAND_SIZE {
         let h = step(z0[j]);
         let (mut plus, mut minus) = (z0, z0);
-        plus[j] += h * (1.0 + side);
-        minus[j] -= h * (1.0 - side);
+        plus[j] += h;
+        minus[j] -= h;
         let ((fp, cp), (fm, cm)) = (evaluate(&x0, &plus), evaluate(&x0, &minus));
         for i in 0..nx {
             b[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
@@ -161,16 +158,6 @@ pub fn linearised_system(arm: &Arm) -> DMatrix<f64> {
 /// The stability of `arm`'s closed loop at its current (settled) state.
 pub fn analyse(arm: &Arm) -> Stability {
     let system = without_constant_states(linearised_system(arm));
-    if let Ok(path) = std::env::var("STABILITY_DUMP") {
-        let mut out = String::new();
-        for i in 0..system.nrows() {
-            for j in 0..system.ncols() {
-                out += &format!("{:e} ", system[(i, j)]);
-            }
-            out += "\n";
-        }
-        let _ = std::fs::write(path, out);
-    }
     growth_of(&system)
 }
 
