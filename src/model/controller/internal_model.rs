@@ -123,16 +123,43 @@ impl Allocation {
                 r if r < 0.0 => cocontraction * group_share(extensor_capacity),
                 _ => cocontraction,
             });
-        // The supinator co-contracts only as far as the others' baseline
-        // pronation moment leaves room (the biceps already supinates).
+        // Balanced about the forearm too: where the others' baseline
+        // supinates (the biceps, strongly so in pronation), the biceps heads
+        // co-contract less and the pure flexors (BRA, BRD) make up their
+        // elbow moment; where it pronates, the supinator co-contracts as far
+        // as that leaves room. So PT need not hold the co-contraction's
+        // supination alone.
         let sup = MuscleId::SUP.index();
-        let others_pronation: f64 = (0..MUSCLE_COUNT)
-            .filter(|&m| m != sup)
-            .map(|m| baseline[m] * active_moments[m].1)
-            .sum();
+        let others_pronation = |baseline: &[f64; MUSCLE_COUNT]| -> f64 {
+            (0..MUSCLE_COUNT)
+                .filter(|&m| m != sup)
+                .map(|m| baseline[m] * active_moments[m].1)
+                .sum()
+        };
+        let biceps = [MuscleId::BIClong.index(), MuscleId::BICshort.index()];
+        let pure_flexors = [MuscleId::BRA.index(), MuscleId::BRD.index()];
+        let biceps_supination: f64 = biceps.iter().map(|&m| -active_moments[m].1).sum();
+        let supination_excess = -others_pronation(&baseline);
+        if supination_excess > 0.0 && biceps_supination > 0.0 {
+            let reduction = (supination_excess / biceps_supination).min(baseline[biceps[0]]);
+            let lost: f64 = biceps
+                .iter()
+                .map(|&m| reduction * active_moments[m].0)
+                .sum();
+            let pure_capacity: f64 = pure_flexors.iter().map(|&m| active_moments[m].0).sum();
+            for m in biceps {
+                baseline[m] -= reduction;
+            }
+            if pure_capacity > 0.0 {
+                for m in pure_flexors {
+                    baseline[m] = (baseline[m] + lost / pure_capacity).min(1.0);
+                }
+            }
+        }
         let supinator_capacity = active_moments[sup].1.abs();
         if supinator_capacity > 0.0 {
-            baseline[sup] = (others_pronation / supinator_capacity).clamp(0.0, cocontraction);
+            baseline[sup] =
+                (others_pronation(&baseline) / supinator_capacity).clamp(0.0, cocontraction);
         }
         for m in 0..MUSCLE_COUNT {
             elbow_needed -= passive_moments[m].0 + baseline[m] * active_moments[m].0;
