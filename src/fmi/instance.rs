@@ -194,7 +194,8 @@ impl Instance {
             "neural_delay = {} s, activation_dynamics.enabled = {}, controller.mode = {:?}",
             p.neural_delay, p.activation_dynamics_enabled, p.controller_mode
         );
-        if !(scale.growth_rate < 0.0) {
+        let stable = scale.growth_rate < 0.0;
+        if !stable {
             Some((
                 fmi2Status::fmi2Warning,
                 format!(

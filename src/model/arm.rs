@@ -209,7 +209,8 @@ impl Arm {
             given_growth_rate: given,
             ..FeedbackScale::GIVEN
         };
-        if arm.parameters.controller_adapt_gains && !(given < -REQUIRED_DECAY_RATE) {
+        let decays_enough = given < -REQUIRED_DECAY_RATE;
+        if arm.parameters.controller_adapt_gains && !decays_enough {
             let (proportional, derivative): (&[f64], &[f64]) = match arm.parameters.controller_mode
             {
                 ControllerMode::Human => (&HUMAN_PROPORTIONAL_FACTORS, &HUMAN_DERIVATIVE_FACTORS),
@@ -842,10 +843,17 @@ impl Arm {
                 );
                 soft_limit(u, p.human_max_excitation, knee)
             });
-            for m in 0..MUSCLE_COUNT {
-                rate.model.active_state[m] = activation_rate(
-                    command[m],
-                    model.active_state[m],
+            let command: &[f64; MUSCLE_COUNT] = &command;
+            for ((rate, &u), &a) in rate
+                .model
+                .active_state
+                .iter_mut()
+                .zip(command)
+                .zip(&model.active_state)
+            {
+                *rate = activation_rate(
+                    u,
+                    a,
                     p.activation_time_constant,
                     p.deactivation_time_constant,
                 );
