@@ -179,12 +179,17 @@ mod tests {
 
     #[test]
     fn nothing_arrives_before_the_delay_and_all_after() {
+        // A step sent between 10 and 11 ms arrives between 35 and 36 ms.
         let mut line = DelayLine::settled(0.0, command(0.0), 8);
-        line.record(0.01, command(1.0));
+        line.record(0.01, command(0.0));
+        line.record(0.011, command(1.0));
         line.record(0.02, command(1.0));
-        assert_eq!(line.at(0.029, 0.025).excitation[0], 0.0);
-        assert_eq!(line.at(0.035, 0.025).excitation[0], 1.0);
-        assert!((line.at(0.03, 0.025).excitation[0] - 0.5).abs() < 1e-12);
+        assert_eq!(line.at(0.0349, 0.025).excitation[0], 0.0);
+        assert_eq!(line.at(0.0362, 0.025).excitation[0], 1.0);
+        assert!((line.at(0.0355, 0.025).excitation[0] - 0.5).abs() < 1e-9);
+        // Before the first record: the settled command; after the last: the last.
+        assert_eq!(line.at(0.01, 0.025).excitation[0], 0.0);
+        assert_eq!(line.at(1.0, 0.025).excitation[0], 1.0);
     }
 
     #[test]

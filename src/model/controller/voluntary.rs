@@ -106,7 +106,7 @@ mod tests {
     #[test]
     fn the_servo_rests_at_its_target_and_brakes_on_the_curve() {
         let gains = ServoGains {
-            position_gain: 10.0,
+            position_gain: 100.0,
             velocity_gain: 30.0,
             positive_acceleration: 100.0,
             negative_acceleration: 50.0,
@@ -119,7 +119,8 @@ mod tests {
             acceleration: 0.0,
         };
         assert_eq!(desired_acceleration(&gains, &at_rest, 0.02), 0.0);
-        // Moving at the braking curve's speed toward the target: no change asked.
+        // Moving at the braking curve's speed toward the target (stopping a
+        // flexion uses the extension-side limit, 50): no change asked.
         let distance: f64 = 0.5;
         let on_curve = ServoInput {
             target: 1.0,
