@@ -191,8 +191,8 @@ impl Arm {
         Ok(arm)
     }
 
-    /// [`Arm::new`], then the stability analysis of the closed loop at the
-    /// start posture ([`crate::model::stability`]): with
+    /// [`Arm::new`], then the stability analysis of the closed loop holding
+    /// the start posture ([`crate::model::stability`]): with
     /// `controller.adapt_gains`, when the loop with the given feedback gains
     /// decays slower than [`REQUIRED_DECAY_RATE`] (or grows), the factors
     /// on kp/ki and on kd from the mode's candidates that make it decay
@@ -202,7 +202,15 @@ impl Arm {
         inputs: Inputs,
         start_time: f64,
     ) -> Result<Arm, SetupError> {
-        let mut arm = Arm::new(parameters, inputs, start_time)?;
+        // The analysis is of holding the start posture (its equilibrium):
+        // with a specified angle elsewhere the arm is not at rest to
+        // linearise about, and the hold is what the gains must manage.
+        let holding_inputs = Inputs {
+            elbow_target: parameters.elbow_angle_start,
+            forearm_target: parameters.forearm_angle_start,
+            ..inputs
+        };
+        let mut arm = Arm::new(parameters.clone(), holding_inputs, start_time)?;
         let given = analyse(&arm).growth_rate;
         let mut best = FeedbackScale {
             growth_rate: given,
@@ -236,6 +244,7 @@ impl Arm {
                 }
             }
         }
+        let mut arm = Arm::new(parameters, inputs, start_time)?;
         arm.feedback_scale = best;
         arm.settle();
         arm.check_finite()?;
