@@ -72,6 +72,16 @@ pub const UNITS: &[Unit] = &[
         display_units: &[],
     },
     Unit {
+        name: "1/s",
+        base: &[("s", -1)],
+        display_units: &[],
+    },
+    Unit {
+        name: "rad/s2",
+        base: &[("s", -2), ("rad", 1)],
+        display_units: &[],
+    },
+    Unit {
         name: "1/rad",
         base: &[("rad", -1)],
         display_units: &[],
