@@ -488,9 +488,7 @@ impl Arm {
         {
             return Err(SetupError::NonFiniteState);
         }
-        if !(snapshot.delay_line.is_valid()
-            && snapshot.delay_line.latest().0 <= snapshot.anchor_time)
-        {
+        if !(snapshot.delay_line.is_valid() && snapshot.delay_line.latest().0 <= snapshot.time) {
             return Err(SetupError::InvalidDelayLine);
         }
         if !snapshot.feedback_scale.is_valid() {
@@ -554,7 +552,12 @@ impl Arm {
     pub fn set_inputs(&mut self, inputs: Inputs) -> Result<(), SetupError> {
         inputs.validate()?;
         if inputs != self.inputs {
-            // New inputs act from now on: the trajectory restarts here.
+            // New inputs act from now on: the trajectory restarts here, and
+            // the command sent until now is recorded as the jump's left side.
+            if self.parameters.neural_delay > 0.0 {
+                let (_, before) = self.evaluate(self.time, &self.state, &self.delay_line, None);
+                self.delay_line.record_before_change(self.time, before);
+            }
             self.anchor_state = self.state;
             self.anchor_time = self.time;
             self.inputs = inputs;

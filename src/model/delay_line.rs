@@ -74,11 +74,24 @@ impl Command {
     }
 }
 
+/// One recorded command.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct Record {
+    time: f64,
+    command: Command,
+    /// The command just before a change of the inputs at this time: the
+    /// left end of a jump (the next record has the same time).
+    before_change: bool,
+}
+
 /// The commands of the last `delay` seconds (and a little more), by time.
+/// Between records the command is interpolated linearly; where the inputs
+/// change, the line holds both sides of the jump at the same time, so a
+/// step of the specified angle arrives as a step, not a ramp.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DelayLine {
-    /// (time, command), times strictly increasing; never empty.
-    records: VecDeque<(f64, Command)>,
+    /// Times non-decreasing (equal only for a jump's two sides); never empty.
+    records: VecDeque<Record>,
 }
 
 impl DelayLine {
@@ -86,35 +99,64 @@ impl DelayLine {
     /// for `capacity` records so that stepping does not allocate.
     pub fn settled(time: f64, command: Command, capacity: usize) -> DelayLine {
         let mut records = VecDeque::with_capacity(capacity.max(2));
-        records.push_back((time, command));
+        records.push_back(Record {
+            time,
+            command,
+            before_change: false,
+        });
         DelayLine { records }
     }
 
-    /// Records `command` at `time`, after the last record (an earlier or
-    /// equal time replaces the records from there: a restarted trajectory).
+    /// Records `command` at `time`, after the last record (an earlier time,
+    /// or the same time recorded again, replaces the records from there: a
+    /// restarted trajectory; the left side of a jump at `time` is kept).
     pub fn record(&mut self, time: f64, command: Command) {
-        while self.records.len() > 1 && self.records.back().is_some_and(|r| r.0 >= time) {
+        self.push(time, command, |r| {
+            r.time > time || (r.time == time && !r.before_change)
+        });
+    }
+
+    /// Records the command in force just before the inputs change at `time`
+    /// (once: further changes at the same time keep the first left side).
+    pub fn record_before_change(&mut self, time: f64, command: Command) {
+        if self
+            .records
+            .back()
+            .is_some_and(|r| r.time == time && r.before_change)
+        {
+            return;
+        }
+        self.push(time, command, |r| r.time >= time);
+        if let Some(last) = self.records.back_mut() {
+            last.before_change = true;
+        }
+    }
+
+    /// Drops the trailing records `superseded` says the new one replaces,
+    /// then appends it.
+    fn push(&mut self, time: f64, command: Command, superseded: impl Fn(&Record) -> bool) {
+        while self.records.back().is_some_and(&superseded) {
             self.records.pop_back();
         }
-        if self.records.back().is_some_and(|r| r.0 >= time) {
-            self.records[0] = (time, command);
-        } else {
-            self.records.push_back((time, command));
-        }
+        self.records.push_back(Record {
+            time,
+            command,
+            before_change: false,
+        });
     }
 
     /// Forgets records no query at or after `time` needs: those before the
     /// last record at or before `time − delay`.
     pub fn forget_before(&mut self, time: f64, delay: f64) {
         let oldest_needed = time - delay;
-        while self.records.len() > 1 && self.records[1].0 <= oldest_needed {
+        while self.records.len() > 1 && self.records[1].time <= oldest_needed {
             self.records.pop_front();
         }
     }
 
     /// Drops the records after `time` (undoing a failed step's records).
     pub fn truncate_after(&mut self, time: f64) {
-        while self.records.len() > 1 && self.records.back().is_some_and(|r| r.0 > time) {
+        while self.records.len() > 1 && self.records.back().is_some_and(|r| r.time > time) {
             self.records.pop_back();
         }
     }
@@ -123,21 +165,22 @@ impl DelayLine {
     /// records, the first record before them and the last after them.
     pub fn at(&self, time: f64, delay: f64) -> Command {
         let query = time - delay;
-        let after = self.records.partition_point(|r| r.0 <= query);
+        let after = self.records.partition_point(|r| r.time <= query);
         if after == 0 {
-            return self.records[0].1;
+            return self.records[0].command;
         }
         if after == self.records.len() {
-            return self.records[after - 1].1;
+            return self.records[after - 1].command;
         }
-        let (t0, c0) = &self.records[after - 1];
-        let (t1, c1) = &self.records[after];
-        c0.lerp(c1, (query - t0) / (t1 - t0))
+        let (r0, r1) = (&self.records[after - 1], &self.records[after]);
+        r0.command
+            .lerp(&r1.command, (query - r0.time) / (r1.time - r0.time))
     }
 
-    /// The most recent record.
-    pub fn latest(&self) -> &(f64, Command) {
-        self.records.back().expect("a delay line is never empty")
+    /// The most recent record: (time, command).
+    pub fn latest(&self) -> (f64, Command) {
+        let last = self.records.back().expect("a delay line is never empty");
+        (last.time, last.command)
     }
 
     /// True when the line is non-empty, finite and its times increase.
@@ -146,12 +189,13 @@ impl DelayLine {
             && self
                 .records
                 .iter()
-                .all(|(t, c)| t.is_finite() && c.is_finite())
+                .all(|r| r.time.is_finite() && r.command.is_finite())
             && self
                 .records
                 .iter()
                 .zip(self.records.iter().skip(1))
-                .all(|(a, b)| a.0 < b.0)
+                .all(|(a, b)| a.time < b.time || (a.time == b.time && a.before_change))
+            && !self.records.back().is_some_and(|r| r.before_change)
     }
 
     /// Number of records held.
@@ -205,5 +249,20 @@ mod tests {
         line.truncate_after(0.07);
         assert_eq!(line.latest().0, 0.07);
         assert!(line.is_valid());
+    }
+
+    #[test]
+    fn a_jump_arrives_as_a_step() {
+        let mut line = DelayLine::settled(0.0, command(0.0), 8);
+        line.record(0.01, command(0.0));
+        line.record_before_change(0.01, command(0.0));
+        line.record(0.01, command(1.0));
+        // Recorded again at the same time (a repeated step start): replaced.
+        line.record(0.01, command(1.0));
+        line.record(0.02, command(1.0));
+        assert!(line.is_valid());
+        assert_eq!(line.at(0.035 - 1e-9, 0.025).excitation[0], 0.0);
+        assert_eq!(line.at(0.035, 0.025).excitation[0], 1.0);
+        assert_eq!(line.len(), 4);
     }
 }

@@ -18,7 +18,8 @@ pub const RESTING_TONE: f64 = 0.01;
 /// A signed moment split into its positive and negative parts' smooth
 /// versions, (√(M² + ε²) ± M)/2: their difference is M, both ε/2 at M = 0.
 pub fn smooth_split(moment: f64, tone: f64) -> (f64, f64) {
-    let magnitude = moment.hypot(tone);
+    // (Not `hypot`: its overflow care costs a fifth of a step here.)
+    let magnitude = (moment * moment + tone * tone).sqrt();
     (0.5 * (magnitude + moment), 0.5 * (magnitude - moment))
 }
 

@@ -59,6 +59,6 @@ pub fn smooth_excitations(elbow_output: f64, forearm_output: f64) -> [f64; MUSCL
     let width = 2.0 * RESTING_TONE;
     MUSCLE_ROLES.map(|r| {
         let sum = r.elbow * elbow_output + r.forearm * forearm_output;
-        (0.5 * (sum.hypot(width) + sum)).min(1.0)
+        (0.5 * ((sum * sum + width * width).sqrt() + sum)).min(1.0)
     })
 }
