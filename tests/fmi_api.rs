@@ -297,6 +297,55 @@ fn outputs_in_initialization_mode_follow_the_parameters() {
 }
 
 #[test]
+fn inputs_set_in_initialization_start_the_arm_at_rest_under_them() {
+    // The default configuration with loads and co-contraction set in
+    // initialization mode: it starts in the static equilibrium under them.
+    let fmu = Fmu::new();
+    assert_eq!(fmu.set_real("elbow.angle_start", 1.2), fmi2OK);
+    unsafe {
+        assert_eq!(
+            fmi2SetupExperiment(fmu.c, fmi2False, 0.0, START, fmi2False, 0.0),
+            fmi2OK
+        );
+        assert_eq!(fmi2EnterInitializationMode(fmu.c), fmi2OK);
+    }
+    for (name, value) in [
+        ("elbow.target", 1.2),
+        ("hand.force.z", -5.0),
+        ("shoulder.acceleration.x", -3.0),
+        ("cocontraction", 0.3),
+    ] {
+        assert_eq!(fmu.set_real(name, value), fmi2OK, "{name}");
+    }
+    assert_eq!(
+        unsafe { fmi2ExitInitializationMode(fmu.c) },
+        fmi2OK,
+        "{:?}",
+        fmu.log.entries()
+    );
+    let activations: Vec<String> = activearm::variables::variables()
+        .iter()
+        .filter(|v| v.name.starts_with("activation."))
+        .map(|v| v.name.clone())
+        .collect();
+    assert_eq!(activations.len(), activearm::model::MUSCLE_COUNT);
+    let start: Vec<f64> = activations.iter().map(|m| fmu.get_real(m)).collect();
+    assert!(
+        start.iter().any(|a| *a > 0.05),
+        "the muscles hold: {start:?}"
+    );
+    let angles = fmu.run(0.0, 500);
+    for (k, angle) in angles.iter().enumerate() {
+        assert!((angle - 1.2).abs() <= 1e-4, "step {k}: elbow {angle}");
+    }
+    assert!(fmu.get_real("forearm.angle").abs() <= 1e-4);
+    for (m, a0) in activations.iter().zip(&start) {
+        let a = fmu.get_real(m);
+        assert!((a - a0).abs() <= 0.01, "{m}: {a0} -> {a}");
+    }
+}
+
+#[test]
 fn integer_and_boolean_parameters() {
     let fmu = Fmu::new();
     unsafe {
@@ -304,15 +353,28 @@ fn integer_and_boolean_parameters() {
         let mode = vr("controller.mode");
         let mut value = 0;
         assert_eq!(fmi2GetInteger(fmu.c, &mode, 1, &mut value), fmi2OK);
+        assert_eq!(value, 2, "the default is human mode");
+        assert_eq!(fmi2SetInteger(fmu.c, &mode, 1, &1), fmi2OK, "1 = paper");
+        assert_eq!(fmi2GetInteger(fmu.c, &mode, 1, &mut value), fmi2OK);
         assert_eq!(value, 1);
-        assert_eq!(fmi2SetInteger(fmu.c, &mode, 1, &1), fmi2OK);
-        let enabled = vr("activation_dynamics.enabled");
+        // Booleans, all on by default: each can be switched off and on again.
+        for name in [
+            "activation_dynamics.enabled",
+            "pid.derivative_filter",
+            "pid.anti_windup",
+        ] {
+            let flag = vr(name);
+            let mut on = 7;
+            assert_eq!(fmi2GetBoolean(fmu.c, &flag, 1, &mut on), fmi2OK, "{name}");
+            assert_eq!(on, fmi2True, "{name} defaults to true");
+            assert_eq!(fmi2SetBoolean(fmu.c, &flag, 1, &fmi2False), fmi2OK);
+            assert_eq!(fmi2GetBoolean(fmu.c, &flag, 1, &mut on), fmi2OK);
+            assert_eq!(on, fmi2False, "{name}");
+            assert_eq!(fmi2SetBoolean(fmu.c, &flag, 1, &fmi2True), fmi2OK);
+            assert_eq!(fmi2GetBoolean(fmu.c, &flag, 1, &mut on), fmi2OK);
+            assert_eq!(on, fmi2True, "{name}");
+        }
         let mut on = 7;
-        assert_eq!(fmi2GetBoolean(fmu.c, &enabled, 1, &mut on), fmi2OK);
-        assert_eq!(on, fmi2False);
-        assert_eq!(fmi2SetBoolean(fmu.c, &enabled, 1, &fmi2True), fmi2OK);
-        assert_eq!(fmi2GetBoolean(fmu.c, &enabled, 1, &mut on), fmi2OK);
-        assert_eq!(on, fmi2True);
         assert_eq!(fmi2SetInteger(fmu.c, &mode, 1, &2), fmi2OK, "2 = human");
         assert_eq!(fmi2GetInteger(fmu.c, &mode, 1, &mut value), fmi2OK);
         assert_eq!(value, 2);

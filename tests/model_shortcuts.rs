@@ -3,6 +3,7 @@
 //! every kind of change; the state parts the integrator skips have zero
 //! rates; the end stops' cutoff deep inside the range is below resolution.
 
+use activearm::model::state::LiveParts;
 use activearm::model::{Arm, ControllerMode, Inputs, Outputs, Parameters, State};
 
 /// The outputs evaluated afresh at the arm's time and state.
@@ -12,8 +13,23 @@ fn fresh_outputs(arm: &Arm) -> Outputs {
     report
 }
 
+/// The paper's configuration: its PID straight on the muscles, no delay, no
+/// activation dynamics.
+fn paper_parameters() -> Parameters {
+    Parameters {
+        controller_mode: ControllerMode::Paper,
+        activation_dynamics_enabled: false,
+        neural_delay: 0.0,
+        ..Parameters::default()
+    }
+}
+
 fn moving_arm() -> Arm {
-    let mut arm = Arm::new(Parameters::default(), Inputs::holding(0.4, 0.1), 0.0).unwrap();
+    moving_arm_with(Parameters::default())
+}
+
+fn moving_arm_with(parameters: Parameters) -> Arm {
+    let mut arm = Arm::new(parameters, Inputs::holding(0.4, 0.1), 0.0).unwrap();
     arm.set_inputs(Inputs::holding(1.2, -0.3)).unwrap();
     arm.advance(0.05).unwrap();
     arm
@@ -21,42 +37,82 @@ fn moving_arm() -> Arm {
 
 #[test]
 fn outputs_on_request_follow_every_change() {
-    let mut arm = moving_arm();
-    // Read once, so that a stale cache would show below.
-    assert_eq!(*arm.outputs(), fresh_outputs(&arm));
+    for parameters in [paper_parameters(), Parameters::default()] {
+        let mode = parameters.controller_mode;
+        let mut arm = moving_arm_with(parameters);
+        // Read once, so that a stale cache would show below.
+        assert_eq!(*arm.outputs(), fresh_outputs(&arm), "{mode:?}");
 
-    arm.advance(0.013).unwrap();
-    assert_eq!(*arm.outputs(), fresh_outputs(&arm), "after a step");
+        arm.advance(0.013).unwrap();
+        assert_eq!(*arm.outputs(), fresh_outputs(&arm), "{mode:?} after a step");
 
-    let inputs = Inputs {
-        cocontraction: 0.2,
-        ..Inputs::holding(0.9, 0.2)
-    };
-    arm.set_inputs(inputs).unwrap();
-    assert_eq!(*arm.outputs(), fresh_outputs(&arm), "after new inputs");
+        let inputs = Inputs {
+            cocontraction: 0.2,
+            ..Inputs::holding(0.9, 0.2)
+        };
+        arm.set_inputs(inputs).unwrap();
+        assert_eq!(
+            *arm.outputs(),
+            fresh_outputs(&arm),
+            "{mode:?} after new inputs"
+        );
 
-    // A raised lower limit of the elbow range moves the clamped target
-    // above the angle: the controller output turns round.
-    let physics = arm.physics();
-    let (mut elbow_joint, forearm_joint) = (physics.elbow_joint, physics.forearm_joint);
-    let before = arm.outputs().controller_elbow_output;
-    elbow_joint.range.0 = arm.state().elbow_angle + 0.8;
-    arm.set_joints(elbow_joint, forearm_joint);
-    assert_eq!(*arm.outputs(), fresh_outputs(&arm), "after new joints");
-    let after = arm.outputs().controller_elbow_output;
-    assert!(
-        before < 0.0 && after > 0.0,
-        "{before} -> {after} at {}",
-        arm.state().elbow_angle
-    );
+        // A raised lower limit of the elbow range moves the clamped target
+        // above the angle (and the end stop's reach over both the arm and the
+        // internal model). Paper mode: the PID output turns round. Human
+        // mode: the voluntary command changes at once (its feedback PID acts
+        // on the internal model's delayed angle, not on the target).
+        let physics = arm.physics();
+        let (mut elbow_joint, forearm_joint) = (physics.elbow_joint, physics.forearm_joint);
+        let before = *arm.outputs();
+        elbow_joint.range.0 = arm.state().elbow_angle + 0.8;
+        arm.set_joints(elbow_joint, forearm_joint);
+        assert_eq!(
+            *arm.outputs(),
+            fresh_outputs(&arm),
+            "{mode:?} after new joints"
+        );
+        let after = *arm.outputs();
+        match mode {
+            ControllerMode::Paper => assert!(
+                before.controller_elbow_output < 0.0 && after.controller_elbow_output > 0.0,
+                "{} -> {} at {}",
+                before.controller_elbow_output,
+                after.controller_elbow_output,
+                arm.state().elbow_angle
+            ),
+            ControllerMode::Human => {
+                let change = before
+                    .excitation
+                    .iter()
+                    .zip(&after.excitation)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max);
+                assert!(
+                    change > 1e-3,
+                    "excitation {:?} -> {:?}",
+                    before.excitation,
+                    after.excitation
+                );
+            }
+        }
 
-    let mut state = *arm.state();
-    state.elbow_velocity += 1.0;
-    arm.set_state(state).unwrap();
-    assert_eq!(*arm.outputs(), fresh_outputs(&arm), "after a new state");
+        let mut state = *arm.state();
+        state.elbow_velocity += 1.0;
+        arm.set_state(state).unwrap();
+        assert_eq!(
+            *arm.outputs(),
+            fresh_outputs(&arm),
+            "{mode:?} after a new state"
+        );
 
-    let restored = Arm::from_snapshot(arm.snapshot()).unwrap();
-    assert_eq!(*restored.outputs(), fresh_outputs(&restored), "restored");
+        let restored = Arm::from_snapshot(arm.snapshot()).unwrap();
+        assert_eq!(
+            *restored.outputs(),
+            fresh_outputs(&restored),
+            "{mode:?} restored"
+        );
+    }
 }
 
 #[test]
@@ -73,9 +129,11 @@ fn skipped_state_parts_have_zero_rates() {
                     ..Parameters::default()
                 };
                 // Written out here, not taken from the code under test.
-                let live = activearm::model::state::LiveParts {
+                let human = mode == ControllerMode::Human;
+                let live = LiveParts {
                     active_state: activation_dynamics_enabled,
-                    delayed_excitation: neural_delay > 0.0,
+                    internal_model: human,
+                    model_active_state: human && activation_dynamics_enabled,
                 };
                 assert_eq!(parameters.live_parts(), live);
                 let mut arm = Arm::new(parameters, Inputs::holding(0.4, 0.1), 0.0).unwrap();
@@ -83,7 +141,14 @@ fn skipped_state_parts_have_zero_rates() {
                 arm.advance(0.03).unwrap();
                 let mut state: State = *arm.state();
                 state.active_state = [0.3; 9];
-                state.delayed_excitation = [[0.6; 9]; 4];
+                let model = &mut state.model;
+                model.elbow_angle = 0.9;
+                model.elbow_velocity = 0.7;
+                model.forearm_angle = -0.2;
+                model.forearm_velocity = -0.4;
+                model.active_state = [0.2; 9];
+                model.elbow_target_estimate = 0.5;
+                model.forearm_target_estimate = 0.5;
                 let rate = arm.rates(arm.time(), &state, None);
                 let label = format!(
                     "{mode:?}, dynamics {activation_dynamics_enabled}, delay {neural_delay}"
@@ -93,14 +158,29 @@ fn skipped_state_parts_have_zero_rates() {
                 } else {
                     assert!(rate.active_state.iter().any(|&r| r != 0.0), "{label}");
                 }
-                if !live.delayed_excitation {
-                    assert_eq!(rate.delayed_excitation, [[0.0; 9]; 4], "{label}");
+                let model_motion = [
+                    rate.model.elbow_angle,
+                    rate.model.elbow_velocity,
+                    rate.model.forearm_angle,
+                    rate.model.forearm_velocity,
+                    rate.model.elbow_target_estimate,
+                    rate.model.forearm_target_estimate,
+                ];
+                if !live.internal_model {
+                    assert_eq!(model_motion, [0.0; 6], "{label}");
                 } else {
-                    assert!(
-                        rate.delayed_excitation.iter().flatten().any(|&r| r != 0.0),
-                        "{label}"
-                    );
+                    assert!(model_motion.iter().all(|&r| r != 0.0), "{label}");
                 }
+                if !live.model_active_state {
+                    assert_eq!(rate.model.active_state, [0.0; 9], "{label}");
+                } else {
+                    assert!(rate.model.active_state.iter().any(|&r| r != 0.0), "{label}");
+                }
+                // Every component the integrator skips has rate 0.
+                let mut skipped = rate;
+                let live_count = rate.live_components(live).len();
+                skipped.set_live_components(live, &vec![0.0; live_count]);
+                assert_eq!(skipped, State::zero(), "{label}");
             }
         }
     }

@@ -7,8 +7,12 @@ mod common;
 
 use std::f64::consts::FRAC_PI_2;
 
+use activearm::model::arm::ArmSnapshot;
+use activearm::model::delay_line::{Command, DelayLine};
 use activearm::model::joint::{ELBOW_RANGE, PRONATION_RANGE};
-use activearm::model::{Arm, Inputs, MuscleId, Parameters, SetupError, MUSCLE_COUNT};
+use activearm::model::{
+    Arm, ControllerMode, Inputs, MuscleId, Parameters, SetupError, MUSCLE_COUNT,
+};
 use common::{arm, run};
 
 const FLEXORS: [MuscleId; 5] = [
@@ -27,50 +31,82 @@ fn holding(elbow: f64, forearm: f64) -> Arm {
     arm(p)
 }
 
+/// The paper's configuration: its PID sets the active states directly (no
+/// activation dynamics, no neural delay).
+fn paper_parameters() -> Parameters {
+    let mut p = Parameters::default();
+    p.controller_mode = ControllerMode::Paper;
+    p.activation_dynamics_enabled = false;
+    p.neural_delay = 0.0;
+    p
+}
+
 #[test]
 fn holds_a_specified_angle_against_gravity() {
-    for (elbow, forearm, payload) in [
-        (FRAC_PI_2, 0.0, 0.0),
-        (1.0, 0.5, 0.0),
-        (FRAC_PI_2, -0.5, 2.0),
-    ] {
-        let mut p = Parameters::default();
-        p.elbow_angle_start = elbow;
-        p.forearm_angle_start = forearm;
-        p.hand_payload_mass = payload;
-        let mut arm = arm(p);
-        let mut activations_in_range = true;
-        run(&mut arm, 8.0, 1e-3, |a| {
-            activations_in_range &= a
-                .outputs()
-                .activation
-                .iter()
-                .all(|x| (0.0..=1.0).contains(x));
-        });
-        let out = arm.outputs();
-        assert!(activations_in_range);
-        assert!(
-            (out.elbow_angle - elbow).abs() <= 1e-3,
-            "elbow error {} at {elbow}",
-            out.elbow_angle - elbow
-        );
-        assert!(
-            (out.forearm_angle - forearm).abs() <= 1e-3,
-            "pronation error at {forearm}"
-        );
-        // Gravity pulls the forearm down: flexors hold it (BRA and BRD take no
-        // pronation role, so they always share the load), extensors rest.
-        for m in [MuscleId::BRA, MuscleId::BRD] {
+    for base in [paper_parameters(), Parameters::default()] {
+        let mode = base.controller_mode;
+        for (elbow, forearm, payload) in [
+            (FRAC_PI_2, 0.0, 0.0),
+            (1.0, 0.5, 0.0),
+            (FRAC_PI_2, -0.5, 2.0),
+        ] {
+            let mut p = base.clone();
+            p.elbow_angle_start = elbow;
+            p.forearm_angle_start = forearm;
+            p.hand_payload_mass = payload;
+            let mut arm = arm(p);
+            // The arm starts at rest in equilibrium: knock it, and let the
+            // feedback build its hold up again from empty integrators.
+            let mut knocked = *arm.state();
+            knocked.elbow_velocity = -0.5;
+            knocked.forearm_velocity = 0.5;
+            knocked.elbow_error_integral = 0.0;
+            knocked.forearm_error_integral = 0.0;
+            arm.set_state(knocked).unwrap();
+            let mut activations_in_range = true;
+            run(&mut arm, 8.0, 1e-3, |a| {
+                activations_in_range &= a
+                    .outputs()
+                    .activation
+                    .iter()
+                    .all(|x| (0.0..=1.0).contains(x));
+            });
+            let out = arm.outputs();
+            let label = format!("{mode:?} at ({elbow}, {forearm}), payload {payload} kg");
+            assert!(activations_in_range, "{label}");
             assert!(
-                out.activation[m.index()] > 0.01,
-                "{m:?} must hold: {:?}",
-                out.activation
+                (out.elbow_angle - elbow).abs() <= 1e-3,
+                "{label}: elbow error {}",
+                out.elbow_angle - elbow
             );
-        }
-        let flexor_total: f64 = FLEXORS.iter().map(|m| out.activation[m.index()]).sum();
-        assert!(flexor_total > 0.03, "{:?}", out.activation);
-        for m in EXTENSORS {
-            assert_eq!(out.activation[m.index()], 0.0, "{m:?} must be quiet");
+            assert!(
+                (out.forearm_angle - forearm).abs() <= 1e-3,
+                "{label}: pronation error {}",
+                out.forearm_angle - forearm
+            );
+            // Gravity pulls the forearm down: flexors hold it (BRA and BRD take no
+            // pronation role, so they always share the load), extensors rest
+            // (the paper's roles switch them off; human mode keeps a resting tone).
+            for m in [MuscleId::BRA, MuscleId::BRD] {
+                assert!(
+                    out.activation[m.index()] > 0.01,
+                    "{label}: {m:?} must hold: {:?}",
+                    out.activation
+                );
+            }
+            let flexor_total: f64 = FLEXORS.iter().map(|m| out.activation[m.index()]).sum();
+            assert!(flexor_total > 0.03, "{label}: {:?}", out.activation);
+            for m in EXTENSORS {
+                let a = out.activation[m.index()];
+                match mode {
+                    ControllerMode::Paper => assert_eq!(a, 0.0, "{label}: {m:?} must be quiet"),
+                    ControllerMode::Human => assert!(
+                        a < 0.05 && a < out.activation[MuscleId::BRA.index()],
+                        "{label}: {m:?} must rest: {:?}",
+                        out.activation
+                    ),
+                }
+            }
         }
     }
 }
@@ -95,7 +131,8 @@ fn extreme(
     cocontraction: f64,
     gain: f64,
 ) -> (f64, f64, f64, f64) {
-    let mut p = Parameters::default();
+    // The paper's PID, whose gains set the muscles directly.
+    let mut p = paper_parameters();
     p.elbow_angle_start = 1.2;
     for pid in [&mut p.pid_elbow, &mut p.pid_forearm] {
         pid.kp = gain;
@@ -196,7 +233,11 @@ fn results_do_not_depend_on_the_host_step() {
 
 #[test]
 fn activation_dynamics_lag_the_excitation() {
+    // The paper's PID (its command saturates at once) with activation
+    // dynamics and a neural delay added; human mode's latency is tested in
+    // physics_physiology.rs.
     let mut p = Parameters::default();
+    p.controller_mode = ControllerMode::Paper;
     p.activation_dynamics_enabled = true;
     p.neural_delay = 0.025;
     let mut arm = arm(p);
@@ -222,11 +263,17 @@ fn activation_dynamics_lag_the_excitation() {
 #[test]
 fn invalid_parameters_are_named() {
     type Spoil = fn(&mut Parameters);
-    let cases: [(&str, Spoil); 7] = [
-        ("human.flexion_acceleration_share", |p| {
-            p.human_flexion_acceleration_share = 0.0
+    let cases: [(&str, Spoil); 9] = [
+        ("human.max_excitation", |p| p.human_max_excitation = 0.0),
+        ("human.activation_tracking_time", |p| {
+            p.human_activation_tracking_time = 0.0
         }),
-        ("human.movement_time", |p| p.human_movement_time = 0.0),
+        ("human.servo.elbow.flexion_acceleration", |p| {
+            p.human_servo_elbow.positive_acceleration = 0.0
+        }),
+        ("human.servo.forearm.supination_acceleration", |p| {
+            p.human_servo_forearm.negative_acceleration = f64::NAN
+        }),
         ("hand.payload_mass", |p| p.hand_payload_mass = -1.0),
         ("segment.mass_scale", |p| p.segment_mass_scale = 0.0),
         ("pid.elbow.kp", |p| p.pid_elbow.kp = f64::NAN),
@@ -293,24 +340,67 @@ fn times_beyond_double_precision_resolution_fail_cleanly() {
     assert_eq!(*arm.state(), before, "the state is kept");
 }
 
+/// The records of a delay line, through its serialized form (the line keeps
+/// them private; a snapshot blob is where a corrupt one would come from).
+#[derive(serde::Serialize, serde::Deserialize)]
+struct LineRecords {
+    records: Vec<(f64, Command)>,
+}
+
+fn records_of(line: &DelayLine) -> Vec<(f64, Command)> {
+    let bytes = bincode::serialize(line).unwrap();
+    bincode::deserialize::<LineRecords>(&bytes).unwrap().records
+}
+
+fn line_of(records: Vec<(f64, Command)>) -> DelayLine {
+    let bytes = bincode::serialize(&LineRecords { records }).unwrap();
+    bincode::deserialize(&bytes).unwrap()
+}
+
 #[test]
-fn snapshots_with_a_corrupt_plan_are_rejected() {
-    let mut p = Parameters::default();
-    p.controller_mode = activearm::model::ControllerMode::Human;
-    let mut arm = arm(p);
+fn snapshots_with_a_corrupt_delay_line_are_rejected() {
+    let mut arm = arm(Parameters::default());
     arm.set_inputs(Inputs::holding(1.0, 0.0)).unwrap();
     arm.advance(0.05).unwrap();
-    assert!(Arm::from_snapshot(arm.snapshot()).is_ok());
-    let mut corrupt = arm.snapshot();
-    corrupt.plans[0].current.target = f64::NAN;
-    assert!(matches!(
-        Arm::from_snapshot(corrupt),
-        Err(SetupError::InvalidPlan)
-    ));
-    let mut foreign = arm.snapshot();
-    foreign.plans[1].current.duration *= 2.0;
-    assert!(matches!(
-        Arm::from_snapshot(foreign),
-        Err(SetupError::InvalidPlan)
-    ));
+    let snapshot = arm.snapshot();
+    let records = records_of(&snapshot.delay_line);
+    assert!(records.len() > 3, "{} records", records.len());
+    // The line rebuilt unchanged is accepted (the rebuilding is faithful).
+    let rebuilt = ArmSnapshot {
+        delay_line: line_of(records.clone()),
+        ..snapshot.clone()
+    };
+    assert_eq!(rebuilt.delay_line, snapshot.delay_line);
+    assert!(Arm::from_snapshot(rebuilt).is_ok());
+
+    type Spoil = fn(&mut Vec<(f64, Command)>, f64);
+    let cases: [(&str, Spoil); 7] = [
+        ("empty", |r, _| r.clear()),
+        ("NaN excitation", |r, _| r[1].1.excitation[3] = f64::NAN),
+        ("infinite model angle", |r, _| {
+            r[2].1.model_angles[0] = f64::INFINITY
+        }),
+        ("NaN time", |r, _| r[1].0 = f64::NAN),
+        ("repeated time", |r, _| r[2].0 = r[1].0),
+        ("times out of order", |r, _| r.swap(1, 2)),
+        ("ahead of the state", |r, anchor| {
+            let last = *r.last().unwrap();
+            r.push((anchor + 0.01, last.1));
+        }),
+    ];
+    for (label, spoil) in cases {
+        let mut corrupt_records = records.clone();
+        spoil(&mut corrupt_records, snapshot.anchor_time);
+        let corrupt = ArmSnapshot {
+            delay_line: line_of(corrupt_records),
+            ..snapshot.clone()
+        };
+        assert!(
+            matches!(
+                Arm::from_snapshot(corrupt),
+                Err(SetupError::InvalidDelayLine)
+            ),
+            "{label}"
+        );
+    }
 }

@@ -1,67 +1,78 @@
-//! The human-like controller: its plan, the inverted activation dynamics,
-//! and the fast flexion-and-back at EMG-like command levels.
+//! The human-like controller: its internal model's motion, the inverted
+//! activation dynamics, and the fast flexion-and-back at EMG-like command
+//! levels (and the paper's controller on the same task).
 
 // Tests change a few fields of the default set: clearer as assignments.
 #![allow(clippy::field_reassign_with_default)]
 
 use activearm::model::activation::{activation_rate, excitation_for};
-use activearm::model::controller::{MovementPlan, PlanSegment};
 use activearm::model::{Arm, ControllerMode, Inputs, MuscleId, Parameters};
 
-#[test]
-fn skewed_minimum_jerk_plan_is_smooth_and_reaches_its_target() {
-    let plan = PlanSegment {
-        start_angle: 0.2,
-        target: 1.8,
-        start_time: 1.0,
-        duration: 0.4,
-        acceleration_share: 0.2,
-    };
-    assert_eq!(plan.at(0.5).angle, 0.2);
-    assert!((plan.at(1.4).angle - 1.8).abs() < 1e-12);
-    assert_eq!(plan.at(2.0).velocity, 0.0);
-    // Continuous angle and velocity everywhere, peak velocity at the join.
-    let join = 1.0 + 0.2 * 0.4;
-    let (before, after) = (plan.at(join - 1e-9), plan.at(join + 1e-9));
-    assert!((before.angle - after.angle).abs() < 1e-7);
-    assert!((before.velocity - after.velocity).abs() < 1e-6);
-    assert!(before.acceleration.abs() < 1e-3 && after.acceleration.abs() < 1e-3);
-    let peak = (0..400)
-        .map(|k| plan.at(1.0 + k as f64 * 1e-3).velocity)
-        .fold(0.0, f64::max);
-    assert!((peak - plan.at(join).velocity).abs() < 0.05);
-    // The velocity integrates to the angle.
-    let step = 1e-5;
-    let integrated: f64 = (0..40_000)
-        .map(|k| plan.at(1.0 + (k as f64 + 0.5) * step).velocity * step)
-        .sum();
-    assert!((integrated - 1.6).abs() < 1e-6, "{integrated}");
-    // Short acceleration, long deceleration: the peak acceleration is 4x the peak braking.
-    let extreme = |sign: f64| {
-        (0..400)
-            .map(|k| sign * plan.at(1.0 + k as f64 * 1e-3).acceleration)
-            .fold(0.0, f64::max)
-    };
-    assert!((extreme(1.0) / extreme(-1.0) - 4.0).abs() < 0.1);
+/// The internal model's elbow (angle, velocity) every 1 ms over `duration`,
+/// from rest at 0.2 rad, with the target stepped to `target` at 0.1 s and to
+/// `back` (if any) at `back_time`.
+fn model_elbow_motion(target: f64, back: Option<(f64, f64)>, duration: f64) -> Vec<(f64, f64)> {
+    let mut arm = Arm::initialized(Parameters::default(), Inputs::holding(0.2, 0.0), 0.0).unwrap();
+    let steps = (duration / 1e-3).round() as usize;
+    let mut samples = Vec::with_capacity(steps);
+    for k in 0..steps {
+        let t = k as f64 * 1e-3;
+        if k == 100 {
+            arm.set_inputs(Inputs::holding(target, 0.0)).unwrap();
+        }
+        if let Some((back_target, back_time)) = back {
+            if (t - back_time).abs() < 0.5e-3 {
+                arm.set_inputs(Inputs::holding(back_target, 0.0)).unwrap();
+            }
+        }
+        arm.advance(1e-3).unwrap();
+        let model = arm.state().model;
+        samples.push((model.elbow_angle, model.elbow_velocity));
+    }
+    samples
 }
 
 #[test]
-fn a_new_plan_keeps_the_reference_continuous_until_it_starts() {
-    let rest = MovementPlan::resting(0.2, 0.0, 0.3);
-    let moving = rest.replanned(1.8, 0.1, 0.2);
-    // Retargeted mid-movement, to start 35 ms later.
-    let back = moving.replanned(0.2, 0.25, 0.5);
-    for k in 0..1000 {
-        let t = 0.2 + k as f64 * 1e-4;
-        let (a, b) = (back.at(t).angle, back.at(t + 1e-7).angle);
-        assert!((a - b).abs() < 1e-4, "jump at {t}: {a} -> {b}");
+fn the_internal_model_moves_smoothly_to_its_target_and_stops() {
+    let motion = model_elbow_motion(1.8, None, 1.5);
+    // At rest until the target changes.
+    for &(angle, velocity) in &motion[..100] {
+        assert!((angle - 0.2).abs() < 1e-9 && velocity.abs() < 1e-9);
     }
-    assert_eq!(
-        back.at(0.24).angle,
-        moving.at(0.24).angle,
-        "the old plan holds until the new starts"
-    );
-    assert!((back.at(2.0).angle - 0.2).abs() < 1e-12);
+    // Reaches the target with little overshoot and stops there.
+    let (end_angle, end_velocity) = *motion.last().unwrap();
+    assert!((end_angle - 1.8).abs() < 1e-2, "ends at {end_angle}");
+    assert!(end_velocity.abs() < 1e-2, "still moving at {end_velocity}");
+    // Brakes on its curve: no swing far past the target (10 % of the movement).
+    let peak = motion.iter().map(|m| m.0).fold(f64::MIN, f64::max);
+    assert!(peak < 1.8 + 0.16, "overshoot to {peak}");
+    // A fast movement (peak speed of several rad/s), with no jump in speed
+    // from one millisecond to the next.
+    let peak_speed = motion.iter().map(|m| m.1).fold(0.0, f64::max);
+    assert!(peak_speed > 4.0, "peak speed {peak_speed}");
+    for pair in motion.windows(2) {
+        assert!(
+            (pair[1].1 - pair[0].1).abs() < 0.4,
+            "velocity jump {} -> {}",
+            pair[0].1,
+            pair[1].1
+        );
+    }
+}
+
+#[test]
+fn a_new_target_mid_movement_turns_the_internal_model_round() {
+    let motion = model_elbow_motion(1.8, Some((0.2, 0.16)), 1.5);
+    let turn = motion.iter().map(|m| m.0).fold(f64::MIN, f64::max);
+    assert!(turn > 0.3 && turn < 1.8 - 0.3, "turns at {turn}");
+    let (end_angle, end_velocity) = *motion.last().unwrap();
+    assert!((end_angle - 0.2).abs() < 1e-2, "ends at {end_angle}");
+    assert!(end_velocity.abs() < 1e-2, "still moving at {end_velocity}");
+    // The old target holds until the new one is set: the same motion as
+    // without it up to then.
+    let unturned = model_elbow_motion(1.8, None, 0.16);
+    assert_eq!(&motion[..160], &unturned[..]);
+    assert_ne!(motion[160], unturned[159]);
 }
 
 #[test]
@@ -93,7 +104,7 @@ struct FlexionAndBack {
 /// The paper's fast flexion and back: target 0.2 → 1.8 rad at 0.1 s and back
 /// as soon as the elbow is within 0.05 rad of 1.8 (validation.md metrics).
 fn flexion_and_back(parameters: Parameters) -> FlexionAndBack {
-    let mut arm = Arm::new(parameters, Inputs::holding(0.2, 0.0), 0.0).unwrap();
+    let mut arm = Arm::initialized(parameters, Inputs::holding(0.2, 0.0), 0.0).unwrap();
     let (mut onset, mut end, mut back) = (None, None, false);
     let mut result = FlexionAndBack {
         movement_time: f64::NAN,
@@ -147,13 +158,22 @@ fn human_mode_moves_as_fast_as_the_volunteers_with_their_emg_levels() {
     assert!(r.peak_change >= 1.55, "peak change {}", r.peak_change);
     let bic = r.peak_excitation[MuscleId::BIClong.index()];
     let tri = r.peak_excitation[MuscleId::TRIlong.index()];
-    assert!((0.76..=1.03).contains(&bic), "biceps {bic}");
-    assert!(tri <= 0.15, "triceps {tri}");
+    let all = format!(
+        "movement time {} s, peak change {} rad, peak excitations {:?}",
+        r.movement_time, r.peak_change, r.peak_excitation
+    );
+    assert!((0.76..=1.03).contains(&bic), "biceps {bic}; {all}");
+    assert!(tri <= 0.15, "triceps {tri}; {all}");
 }
 
 #[test]
 fn paper_mode_saturates_both_groups_as_the_paper_reports() {
-    let r = flexion_and_back(Parameters::default());
+    // The paper's configuration: no neural delay, no activation dynamics.
+    let mut p = Parameters::default();
+    p.controller_mode = ControllerMode::Paper;
+    p.activation_dynamics_enabled = false;
+    p.neural_delay = 0.0;
+    let r = flexion_and_back(p);
     assert!(
         (0.5..=0.7).contains(&r.movement_time),
         "movement time {}",

@@ -1009,7 +1009,10 @@ fn empty_oversized_and_foreign_blobs_are_rejected() {
     // Another FMU's header with a valid layout: our magic, another GUID.
     let mut foreign = good.to_vec();
     let guid_start = 16;
-    foreign[guid_start + 1] = b'f';
+    // (A different hex digit, whatever the GUID's is.)
+    let digit = &mut foreign[guid_start + 1];
+    *digit = if *digit == b'f' { b'e' } else { b'f' };
+    assert_ne!(foreign[guid_start + 1], good[guid_start + 1]);
     let n = foreign.len() - 4;
     let crc = crc32fast::hash(&foreign[..n]);
     foreign[n..].copy_from_slice(&crc.to_le_bytes());

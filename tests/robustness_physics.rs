@@ -35,11 +35,8 @@ fn run(parameters: &[(&str, f64)], inputs: &[(&str, f64)], duration: f64) -> (Fm
             fmu.log.entries()
         );
     }
-    unsafe {
-        assert_eq!(fmi2SetupExperiment(fmu.c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
-        assert_eq!(fmi2EnterInitializationMode(fmu.c), fmi2OK);
-        assert_eq!(fmi2ExitInitializationMode(fmu.c), fmi2OK);
-    }
+    // Extreme set-ups may be unstable at the start posture: a warning then.
+    fmu.initialize_allowing_instability();
     for &(name, value) in inputs {
         let status = fmu.set_real(name, value);
         assert!(
@@ -121,9 +118,10 @@ fn muscles() -> Vec<String> {
 fn every_muscle_fully_activated_at_once() {
     for dynamics in [false, true] {
         let fmu = Fmu::new();
+        let enabled = vr("activation_dynamics.enabled");
+        let flag = if dynamics { fmi2True } else { fmi2False };
+        assert_eq!(unsafe { fmi2SetBoolean(fmu.c, &enabled, 1, &flag) }, fmi2OK);
         if dynamics {
-            let on = vr("activation_dynamics.enabled");
-            assert_eq!(unsafe { fmi2SetBoolean(fmu.c, &on, 1, &fmi2True) }, fmi2OK);
             for (name, value) in [
                 ("neural_delay", 0.2),
                 ("activation_dynamics.activation_time_constant", 1e-3),
@@ -132,7 +130,7 @@ fn every_muscle_fully_activated_at_once() {
                 assert_eq!(fmu.set_real(name, value), fmi2OK, "{name}");
             }
         }
-        fmu.initialize();
+        fmu.initialize_allowing_instability();
         assert_eq!(fmu.set_real("cocontraction", 1.0), fmi2OK);
         let h = 2e-3;
         for k in 0..750 {

@@ -4,12 +4,13 @@
 //! Angles, velocities and the hand position are states: no input reaches
 //! them without a step. The PID signals read the angle error, so they depend
 //! on their DOF's target. Each muscle's excitation is co-contraction plus the
-//! role-signed PID signals; with the default direct setting (no activation
-//! dynamics, no neural delay) the active state and the tension follow the
-//! excitation at once, so they share its dependencies. The declaration is
-//! structural, hence valid for every parameter value.
+//! role-signed PID signals (paper mode) or the voluntary servo's allocation
+//! of both joints' moments (human mode), so it depends on both targets; with
+//! the direct setting (no activation dynamics, no neural delay) the active
+//! state and the tension follow the excitation at once, so they share its
+//! dependencies. The declaration is structural (the union over the
+//! parameter values), hence valid for every one.
 
-use activearm::model::controller::MUSCLE_ROLES;
 use activearm::variables::{Causality, Kind, RealAccess, Variable};
 
 /// Names of the inputs the output `variable` depends on directly; empty for
@@ -19,25 +20,21 @@ pub fn direct_inputs(variable: &Variable) -> Vec<&'static str> {
         return Vec::new();
     }
     match variable.name.as_str() {
-        "controller.elbow.output" => return vec!["elbow.target"],
-        "controller.forearm.output" => return vec!["forearm.target"],
+        // The target (paper mode) and the co-contraction, which scales human
+        // mode's feedback gains.
+        "controller.elbow.output" => return vec!["elbow.target", "cocontraction"],
+        "controller.forearm.output" => return vec!["forearm.target", "cocontraction"],
         _ => {}
     }
     let Kind::Real {
-        access: RealAccess::MuscleOutput(_, muscle),
+        access: RealAccess::MuscleOutput(..),
         ..
     } = variable.kind
     else {
         return Vec::new();
     };
-    let role = MUSCLE_ROLES[muscle];
-    let mut inputs = Vec::new();
-    if role.elbow != 0.0 {
-        inputs.push("elbow.target");
-    }
-    if role.forearm != 0.0 {
-        inputs.push("forearm.target");
-    }
-    inputs.push("cocontraction");
-    inputs
+    // In human mode the voluntary servo reads both targets and allocates
+    // each joint's moment over all muscles (PT balances the biceps'
+    // supination), so every muscle depends on both targets.
+    vec!["elbow.target", "forearm.target", "cocontraction"]
 }

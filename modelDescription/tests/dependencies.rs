@@ -1,7 +1,7 @@
 //! The declared direct feedthrough matches the model: perturbing an input
 //! changes, without a step, exactly the outputs declared to depend on it.
 
-use activearm::model::{Arm, Inputs, Outputs, Parameters, State};
+use activearm::model::{Arm, ControllerMode, Inputs, Outputs, Parameters, State};
 use activearm::variables::{variables, Causality, Kind, RealAccess, Variable};
 use model_description::dependencies::direct_inputs;
 
@@ -47,7 +47,10 @@ fn moving_arm(parameters: Parameters) -> Arm {
     arm
 }
 
-fn check(parameters: Parameters, declared_must_show: bool) {
+/// Checks that every output change an input causes at once is declared;
+/// returns the (output, input) pairs that showed.
+fn check(parameters: Parameters) -> Vec<(String, String)> {
+    let mut shown = Vec::new();
     let outputs: Vec<&Variable> = variables()
         .iter()
         .filter(|v| v.causality == Causality::Output)
@@ -73,16 +76,11 @@ fn check(parameters: Parameters, declared_must_show: bool) {
                     "{} depends on {} undeclared",
                     output.name, input.name
                 );
-            }
-            if declared_must_show && declared {
-                assert!(
-                    changed,
-                    "{} declared on {} but not",
-                    output.name, input.name
-                );
+                shown.push((output.name.clone(), input.name.clone()));
             }
         }
     }
+    shown
 }
 
 fn inputs_value(v: &Variable, inputs: &Inputs) -> f64 {
@@ -95,17 +93,41 @@ fn inputs_value(v: &Variable, inputs: &Inputs) -> f64 {
     }
 }
 
+/// The direct setting (no activation dynamics, no delay) of a mode.
+fn direct(mode: ControllerMode) -> Parameters {
+    Parameters {
+        controller_mode: mode,
+        activation_dynamics_enabled: false,
+        neural_delay: 0.0,
+        ..Parameters::default()
+    }
+}
+
 #[test]
 fn direct_setting_feeds_through_exactly_as_declared() {
-    check(Parameters::default(), true);
+    // The declaration is the union over the modes: each declared pair shows
+    // in one of them, and no undeclared pair in either.
+    let mut shown = check(direct(ControllerMode::Paper));
+    shown.extend(check(direct(ControllerMode::Human)));
+    for output in variables().iter().filter(|v| v.causality == Causality::Output) {
+        for input in direct_inputs(output) {
+            assert!(
+                shown.contains(&(output.name.clone(), input.to_string())),
+                "{} declared on {input} but depends on it in no mode",
+                output.name
+            );
+        }
+    }
 }
 
 #[test]
 fn activation_dynamics_feed_through_no_more_than_declared() {
-    let parameters = Parameters {
-        activation_dynamics_enabled: true,
-        neural_delay: 0.02,
-        ..Parameters::default()
-    };
-    check(parameters, false);
+    for mode in [ControllerMode::Paper, ControllerMode::Human] {
+        let parameters = Parameters {
+            activation_dynamics_enabled: true,
+            neural_delay: 0.02,
+            ..direct(mode)
+        };
+        check(parameters);
+    }
 }

@@ -31,10 +31,40 @@ pub const REQUIRED_DECAY_RATE: f64 = 0.3;
 /// feedback gains that `controller.adapt_gains` tries, per mode: human
 /// mode's gains are near right and are tuned either way; the paper's gains
 /// were set for instantaneous muscles and only come down.
-const HUMAN_PROPORTIONAL_FACTORS: [f64; 4] = [0.25, 0.5, 1.0, 2.0];
-const HUMAN_DERIVATIVE_FACTORS: [f64; 4] = [0.5, 1.0, 2.0, 4.0];
-const PAPER_PROPORTIONAL_FACTORS: [f64; 6] = [1.0, 0.5, 0.25, 0.125, 0.0625, 0.03125];
-const PAPER_DERIVATIVE_FACTORS: [f64; 4] = [1.0, 0.5, 0.25, 0.125];
+/// Tried in this order (the ones the posture grid needs most often first);
+/// the first that decays at [`REQUIRED_DECAY_RATE`] is taken, else the best.
+const HUMAN_FACTORS: [(f64, f64); 16] = [
+    (2.0, 1.0),
+    (0.5, 0.5),
+    (1.0, 0.5),
+    (0.5, 1.0),
+    (2.0, 0.5),
+    (1.0, 2.0),
+    (2.0, 2.0),
+    (0.25, 0.5),
+    (0.25, 1.0),
+    (0.5, 2.0),
+    (0.25, 2.0),
+    (1.0, 4.0),
+    (2.0, 4.0),
+    (0.5, 4.0),
+    (0.25, 4.0),
+    (4.0, 1.0),
+];
+const PAPER_FACTORS: [(f64, f64); 12] = [
+    (0.5, 0.5),
+    (0.25, 0.25),
+    (0.125, 0.25),
+    (0.125, 0.125),
+    (0.0625, 0.125),
+    (0.0625, 0.0625),
+    (0.03125, 0.125),
+    (0.03125, 0.0625),
+    (0.015625, 0.0625),
+    (0.015625, 0.125),
+    (0.25, 0.5),
+    (0.5, 1.0),
+];
 
 /// Share of the voluntary command's limit over which it bends (soft limit).
 const MAX_EXCITATION_KNEE: f64 = 0.25;
@@ -170,9 +200,7 @@ impl Arm {
         parameters.validate()?;
         inputs.validate()?;
         let physics = Physics::new(&parameters);
-        // Room for the records of one delay and a few steps: no allocation
-        // while stepping in communication steps up to ten internal steps.
-        let capacity = (parameters.neural_delay / parameters.solver_step_size).ceil() as usize + 16;
+        let capacity = delay_line_capacity(&parameters);
         let mut arm = Arm {
             parameters,
             physics,
@@ -194,9 +222,10 @@ impl Arm {
     /// [`Arm::new`], then the stability analysis of the closed loop holding
     /// the start posture ([`crate::model::stability`]): with
     /// `controller.adapt_gains`, when the loop with the given feedback gains
-    /// decays slower than [`REQUIRED_DECAY_RATE`] (or grows), the factors
-    /// on kp/ki and on kd from the mode's candidates that make it decay
-    /// fastest are applied, and the arm is settled again with them.
+    /// decays slower than [`REQUIRED_DECAY_RATE`] (or grows), the mode's
+    /// candidate factors on kp/ki and on kd are tried in turn, the first
+    /// that decays fast enough (else the best) is applied, and the arm is
+    /// settled again with them.
     pub fn initialized(
         parameters: Parameters,
         inputs: Inputs,
@@ -219,28 +248,28 @@ impl Arm {
         };
         let decays_enough = given < -REQUIRED_DECAY_RATE;
         if arm.parameters.controller_adapt_gains && !decays_enough {
-            let (proportional, derivative): (&[f64], &[f64]) = match arm.parameters.controller_mode
-            {
-                ControllerMode::Human => (&HUMAN_PROPORTIONAL_FACTORS, &HUMAN_DERIVATIVE_FACTORS),
-                ControllerMode::Paper => (&PAPER_PROPORTIONAL_FACTORS, &PAPER_DERIVATIVE_FACTORS),
+            let factors: &[(f64, f64)] = match arm.parameters.controller_mode {
+                ControllerMode::Human => &HUMAN_FACTORS,
+                ControllerMode::Paper => &PAPER_FACTORS,
             };
-            for &p in proportional {
-                for &d in derivative {
-                    arm.feedback_scale = FeedbackScale {
+            for &(p, d) in factors {
+                arm.feedback_scale = FeedbackScale {
+                    proportional: p,
+                    derivative: d,
+                    ..best
+                };
+                arm.settle();
+                let growth = analyse(&arm).growth_rate;
+                if growth < best.growth_rate || best.growth_rate.is_nan() {
+                    best = FeedbackScale {
                         proportional: p,
                         derivative: d,
-                        ..best
+                        growth_rate: growth,
+                        given_growth_rate: given,
                     };
-                    arm.settle();
-                    let growth = analyse(&arm).growth_rate;
-                    if growth < best.growth_rate || best.growth_rate.is_nan() {
-                        best = FeedbackScale {
-                            proportional: p,
-                            derivative: d,
-                            growth_rate: growth,
-                            given_growth_rate: given,
-                        };
-                    }
+                }
+                if best.growth_rate < -REQUIRED_DECAY_RATE {
+                    break;
                 }
             }
         }
@@ -323,13 +352,14 @@ impl Arm {
         state.elbow_filtered_error = elbow_error;
         state.forearm_filtered_error = forearm_error;
         state.active_state = excitation;
-        self.delay_line.record(
+        self.delay_line = DelayLine::settled_until(
             self.time,
             Command {
                 excitation,
                 model_angles: [rest.elbow_angle, rest.forearm_angle],
                 model_velocities: [0.0; 2],
             },
+            delay_line_capacity(p),
         );
         self.state = state;
         self.anchor_state = state;
@@ -1052,6 +1082,12 @@ impl Arm {
     pub fn rates(&self, time: f64, state: &State, report: Option<&mut Outputs>) -> State {
         self.evaluate(time, state, &self.delay_line, report).0
     }
+}
+
+/// Room for the records of one delay and of the steps of a 50 ms
+/// communication step (and input changes): no allocation while stepping.
+fn delay_line_capacity(parameters: &Parameters) -> usize {
+    ((parameters.neural_delay + 0.05) / parameters.solver_step_size).ceil() as usize + 16
 }
 
 /// Human mode's feedback excitations: the PID outputs as moment demands

@@ -116,6 +116,15 @@ impl DelayLine {
         });
     }
 
+    /// A line that has carried `command` until `time`, where a new command
+    /// may take over (the start: what is sent from then on arrives one
+    /// delay later, not at once).
+    pub fn settled_until(time: f64, command: Command, capacity: usize) -> DelayLine {
+        let mut line = DelayLine::settled(time, command, capacity);
+        line.records[0].before_change = true;
+        line
+    }
+
     /// Records the command in force just before the inputs change at `time`
     /// (once: further changes at the same time keep the first left side).
     pub fn record_before_change(&mut self, time: f64, command: Command) {
@@ -195,7 +204,6 @@ impl DelayLine {
                 .iter()
                 .zip(self.records.iter().skip(1))
                 .all(|(a, b)| a.time < b.time || (a.time == b.time && a.before_change))
-            && !self.records.back().is_some_and(|r| r.before_change)
     }
 
     /// Number of records held.

@@ -8,7 +8,8 @@ use activearm::model::{Arm, Inputs, Parameters};
 /// An arm with the given parameters, holding its start posture.
 pub fn arm(parameters: Parameters) -> Arm {
     let inputs = Inputs::holding(parameters.elbow_angle_start, parameters.forearm_angle_start);
-    Arm::new(parameters, inputs, 0.0).expect("valid set-up")
+    // As the FMU initializes: settled, feedback gains adapted.
+    Arm::initialized(parameters, inputs, 0.0).expect("valid set-up")
 }
 
 /// Parameters with every muscle switched off (no active or passive force)

@@ -147,8 +147,44 @@ impl Fmu {
                 fmi2Status::fmi2OK
             );
             assert_eq!(fmi2EnterInitializationMode(self.c), fmi2Status::fmi2OK);
-            assert_eq!(fmi2ExitInitializationMode(self.c), fmi2Status::fmi2OK);
+            assert_eq!(
+                fmi2ExitInitializationMode(self.c),
+                fmi2Status::fmi2OK,
+                "{:?}",
+                self.log.entries()
+            );
         }
+    }
+
+    /// Set up (start 0, no stop time) and initialized, for configurations
+    /// beyond the tuned ones (extreme parameters): fmi2ExitInitializationMode
+    /// may warn that the closed loop at the start posture is unstable, and
+    /// must not fail or warn for anything else. Returns its status.
+    pub fn initialize_allowing_instability(&self) -> fmi2Status {
+        let status = unsafe {
+            assert_eq!(
+                fmi2SetupExperiment(self.c, fmi2False, 0.0, START, fmi2False, 0.0),
+                fmi2Status::fmi2OK
+            );
+            assert_eq!(fmi2EnterInitializationMode(self.c), fmi2Status::fmi2OK);
+            fmi2ExitInitializationMode(self.c)
+        };
+        match status {
+            fmi2Status::fmi2OK => {}
+            fmi2Status::fmi2Warning => assert!(
+                self.log.has(
+                    fmi2Status::fmi2Warning,
+                    &["fmi2ExitInitializationMode", "unstable"]
+                ),
+                "a warning other than the stability analysis': {:?}",
+                self.log.entries()
+            ),
+            other => panic!(
+                "fmi2ExitInitializationMode: {other:?}: {:?}",
+                self.log.entries()
+            ),
+        }
+        status
     }
 
     pub fn set_real(&self, name: &str, value: f64) -> fmi2Status {
