@@ -344,15 +344,16 @@ fn times_beyond_double_precision_resolution_fail_cleanly() {
 /// them private; a snapshot blob is where a corrupt one would come from).
 #[derive(serde::Serialize, serde::Deserialize)]
 struct LineRecords {
-    records: Vec<(f64, Command)>,
+    /// (time, command, left side of an input change).
+    records: Vec<(f64, Command, bool)>,
 }
 
-fn records_of(line: &DelayLine) -> Vec<(f64, Command)> {
+fn records_of(line: &DelayLine) -> Vec<(f64, Command, bool)> {
     let bytes = bincode::serialize(line).unwrap();
     bincode::deserialize::<LineRecords>(&bytes).unwrap().records
 }
 
-fn line_of(records: Vec<(f64, Command)>) -> DelayLine {
+fn line_of(records: Vec<(f64, Command, bool)>) -> DelayLine {
     let bytes = bincode::serialize(&LineRecords { records }).unwrap();
     bincode::deserialize(&bytes).unwrap()
 }
@@ -373,7 +374,7 @@ fn snapshots_with_a_corrupt_delay_line_are_rejected() {
     assert_eq!(rebuilt.delay_line, snapshot.delay_line);
     assert!(Arm::from_snapshot(rebuilt).is_ok());
 
-    type Spoil = fn(&mut Vec<(f64, Command)>, f64);
+    type Spoil = fn(&mut Vec<(f64, Command, bool)>, f64);
     let cases: [(&str, Spoil); 7] = [
         ("empty", |r, _| r.clear()),
         ("NaN excitation", |r, _| r[1].1.excitation[3] = f64::NAN),
@@ -385,7 +386,7 @@ fn snapshots_with_a_corrupt_delay_line_are_rejected() {
         ("times out of order", |r, _| r.swap(1, 2)),
         ("ahead of the state", |r, anchor| {
             let last = *r.last().unwrap();
-            r.push((anchor + 0.01, last.1));
+            r.push((anchor + 0.01, last.1, false));
         }),
     ];
     for (label, spoil) in cases {

@@ -31,6 +31,11 @@ pub struct Command {
     pub model_velocities: [f64; 2],
 }
 
+/// Times closer than this (s) are the same instant for the line's queries:
+/// far above the rounding of sums of steps (≈1e-16 s near 1 s), far below
+/// the smallest internal step (1e-6 s).
+const TIME_ROUNDING: f64 = 1.0e-10;
+
 /// Number of values in a [`Command`].
 pub const COMMAND_SIZE: usize = MUSCLE_COUNT + 4;
 
@@ -174,7 +179,12 @@ impl DelayLine {
     /// records, the first record before them and the last after them.
     pub fn at(&self, time: f64, delay: f64) -> Command {
         let query = time - delay;
-        let after = self.records.partition_point(|r| r.time <= query);
+        // A query within rounding of a record's time is at it: so which side
+        // of a jump a step sees does not depend on how its start time was
+        // summed (hosts that split time differently get the same result).
+        let after = self
+            .records
+            .partition_point(|r| r.time <= query + TIME_ROUNDING);
         if after == 0 {
             return self.records[0].command;
         }
@@ -182,8 +192,8 @@ impl DelayLine {
             return self.records[after - 1].command;
         }
         let (r0, r1) = (&self.records[after - 1], &self.records[after]);
-        r0.command
-            .lerp(&r1.command, (query - r0.time) / (r1.time - r0.time))
+        let share = ((query - r0.time) / (r1.time - r0.time)).clamp(0.0, 1.0);
+        r0.command.lerp(&r1.command, share)
     }
 
     /// The most recent record: (time, command).
