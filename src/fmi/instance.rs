@@ -181,6 +181,37 @@ impl Instance {
 
     /// What the stability analysis at initialization found, for the log:
     /// a warning (unstable with the gains in force) or a note (gains adapted).
+    /// A warning when a muscle needs nearly all its activation just to hold
+    /// the start posture: the hold then has no reserve, and a perturbation
+    /// may not be recovered (the linear analysis cannot see a saturation).
+    fn saturation_message(arm: &Arm) -> Option<String> {
+        let activation = arm.outputs().activation;
+        let limit = arm.reserve_limit();
+        let saturated: Vec<&str> = crate::model::MuscleId::ALL
+            .iter()
+            .filter(|m| activation[m.index()] >= limit)
+            .map(|m| m.name())
+            .collect();
+        if saturated.is_empty() {
+            return None;
+        }
+        let p = arm.parameters();
+        let inputs = arm.inputs();
+        Some(format!(
+            "fmi2ExitInitializationMode: holding the start posture takes activation >= {:.3} of {} \
+             (elbow.angle_start = {}, forearm.angle_start = {}, shoulder.flexion = {}, \
+             hand.payload_mass = {} kg, cocontraction = {}): the hold has no reserve and may \
+             not recover from a perturbation",
+            limit,
+            saturated.join(", "),
+            p.elbow_angle_start,
+            p.forearm_angle_start,
+            p.shoulder_flexion,
+            p.hand_payload_mass,
+            inputs.cocontraction
+        ))
+    }
+
     fn stability_message(arm: &Arm) -> Option<(fmi2Status, String)> {
         let p = arm.parameters();
         let scale = arm.feedback_scale();
@@ -219,6 +250,8 @@ impl Instance {
                     }
                 ),
             ))
+        } else if let Some(message) = Self::saturation_message(arm) {
+            Some((fmi2Status::fmi2Warning, message))
         } else if scale.proportional != 1.0 || scale.derivative != 1.0 {
             Some((
                 fmi2Status::fmi2OK,

@@ -67,7 +67,7 @@ const PAPER_FACTORS: [(f64, f64); 12] = [
 ];
 
 /// Share of the voluntary command's limit over which it bends (soft limit).
-const MAX_EXCITATION_KNEE: f64 = 0.25;
+pub const MAX_EXCITATION_KNEE: f64 = 0.25;
 /// Bisection steps of the start equilibrium's search (resolution 2⁻⁴⁰ of
 /// the PID output range).
 const EQUILIBRIUM_BISECTIONS: usize = 40;
@@ -278,6 +278,16 @@ impl Arm {
         arm.settle();
         arm.check_finite()?;
         Ok(arm)
+    }
+
+    /// The activation above which holding has no reserve: where human
+    /// mode's voluntary command starts to bend toward its soft limit, or
+    /// 0.95 in paper mode.
+    pub fn reserve_limit(&self) -> f64 {
+        match self.parameters.controller_mode {
+            ControllerMode::Human => self.parameters.human_max_excitation - self.knee(),
+            ControllerMode::Paper => 0.95,
+        }
     }
 
     /// The factors on the feedback gains and the closed loop's growth rate.
