@@ -1,4 +1,7 @@
-"""fmpy simulate_fmu cost of ActiveArm beside a trivial FMU (issue 6, benchmark 3).
+"""fmpy simulate_fmu cost of ActiveArm beside a trivial FMU (issue 6, benchmark 3),
+in the physiological default configuration and in the paper configuration
+(controller.mode = 1, activation_dynamics.enabled = false, neural_delay = 0,
+set as start values; issue 10).
 
 Both run the fast flexion closed loop inside fmpy's own simulate_fmu loop
 (target 0.2 -> 1.8 rad at t = 0.1 s, back to 0.2 rad once elbow.angle is
@@ -28,6 +31,11 @@ ROOT = Path(__file__).resolve().parent.parent
 QUICK = os.environ.get("BENCH_QUICK") == "1"  # a smoke run: 1 repeat of 2 s
 REPEATS = 1 if QUICK else 5
 DURATION = 2.0 if QUICK else 10.0  # s simulated per run
+# (name, start values): the FMU's defaults, and the paper configuration.
+CONFIGURATIONS = [
+    ("default", {}),
+    ("paper", {"controller.mode": 1, "activation_dynamics.enabled": False, "neural_delay": 0.0}),
+]
 
 
 def build_trivial_fmu(activearm_fmu, directory):
@@ -54,7 +62,7 @@ def build_trivial_fmu(activearm_fmu, directory):
     return fmu
 
 
-def run(fmu_path, step):
+def run(fmu_path, step, start_values):
     """Wall seconds of one simulate_fmu call over DURATION at `step`, and the steps."""
     md = read_model_description(fmu_path)
     refs = {v.name: v.valueReference for v in md.modelVariables}
@@ -79,7 +87,7 @@ def run(fmu_path, step):
         start, cpu = time.perf_counter(), time.process_time()
         result = simulate_fmu(unzipped, model_description=md, fmu_instance=fmu, start_time=0.0,
                               stop_time=DURATION, output_interval=step,
-                              step_finished=step_finished)
+                              start_values=start_values, step_finished=step_finished)
         wall, cpu = time.perf_counter() - start, time.process_time() - cpu
     finally:
         fmu.freeInstance()
@@ -87,9 +95,9 @@ def run(fmu_path, step):
     return wall, cpu, len(result) - 1, scenario["returned"]
 
 
-def best(fmu_path, step):
+def best(fmu_path, step, start_values):
     """Best wall and best CPU time (s) over the repeats, steps, whether the flexion returned."""
-    runs = [run(fmu_path, step) for _ in range(REPEATS)]
+    runs = [run(fmu_path, step, start_values) for _ in range(REPEATS)]
     return min(r[0] for r in runs), min(r[1] for r in runs), runs[0][2], runs[0][3]
 
 
@@ -99,12 +107,12 @@ def main():
           f"{DURATION:.0f} s, all outputs recorded, best of {REPEATS}")
     with tempfile.TemporaryDirectory() as tmp:
         trivial = build_trivial_fmu(activearm, Path(tmp) / "trivial")
-        for step in (1e-3, 1e-2):
-            arm_wall, arm_cpu, steps, returned = best(activearm, step)
-            floor_wall, floor_cpu, floor_steps, _ = best(trivial, step)
+        for (name, start_values), step in [(c, s) for c in CONFIGURATIONS for s in (1e-3, 1e-2)]:
+            arm_wall, arm_cpu, steps, returned = best(activearm, step, start_values)
+            floor_wall, floor_cpu, floor_steps, _ = best(trivial, step, start_values)
             assert steps == floor_steps, (steps, floor_steps)
             assert step > 5e-3 or returned, "ActiveArm did not reach 1.8 rad"
-            print(f"  communication step {step * 1e3:g} ms ({steps} steps):")
+            print(f"  {name} configuration, communication step {step * 1e3:g} ms ({steps} steps):")
             print(f"    ActiveArm   {arm_wall / steps * 1e6:7.1f} us per step wall "
                   f"({DURATION / arm_wall:6.1f} simulated s per wall s), "
                   f"{arm_cpu / steps * 1e6:7.1f} us CPU")

@@ -1,13 +1,21 @@
 #!/usr/bin/env bash
-# Validation report: set-up, package the FMU, run every scenario of
-# scenarios/ through it with fmpy and write results/report/report.md (with
-# PNG plots and CSV data per run); prints the metric table (model, paper's
-# simulation, experiment, target).
+# Validation report (issue 10): set-up, package the FMU, run every scenario of
+# scenarios/ in every mode of scenarios/modes.toml (human = the FMU's
+# defaults; the paper's literal controller; paper + derivative filter and
+# anti-windup; paper behind activation dynamics and a 25 ms delay) and every
+# condition, and the stability grid of scenarios/stability.toml (validation/
+# stability.py; the long part, a few minutes); write results/report/report.md
+# with plots, CSV data and metrics.csv, and print every metric per mode, in
+# sample (the conditions the controllers were tuned on: tuning constraints)
+# and out of sample (validation) separately.
 #
-# The report's tuning section reads results/tuning.json, written by
-# tools/tune_pid.py (a few minutes per mode). It is run here when that file
-# is missing, or always with --tune. Other arguments go to validation.report
-# (e.g. --set pid.elbow.kp=13 to preview candidate defaults).
+# Nothing here needs results/tuning.json any more (it is shown when present).
+# --tune first re-runs tools/tune_pid.py on the paper's literal PID (mode
+# `paper`; its pid.* gains are shared by the paper modes; a few minutes);
+# human mode has no tuning tool (its servo, internal model and reflex gains
+# are not a PID that tool fits). Other arguments go to validation.report, e.g.
+# --stability quick (the grid's CI subset) or none, --set pid.elbow.kp=13 to
+# preview candidate gains.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tune=0
@@ -17,7 +25,7 @@ for a in "$@"; do
 done
 bash scripts/setup.sh
 bash scripts/package.sh
-if ((tune)) || [[ ! -f results/tuning.json ]]; then
+if ((tune)); then
     echo "== tools/tune_pid.py (paper mode)"
     .venv/bin/python tools/tune_pid.py --mode paper
 fi

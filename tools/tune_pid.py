@@ -15,8 +15,14 @@ randomness, so runs are reproducible. Prints every accepted point
 and the best gains, and writes (merges into) results/tuning.json, whose
 "recommended_defaults" are the gains to make the model's defaults.
 
-    .venv/bin/python tools/tune_pid.py [--dof elbow|forearm|both] [--mode paper|human]
+    .venv/bin/python tools/tune_pid.py [--dof elbow|forearm|both] [--mode MODE]
                                        [--unconstrained] [--fmu PATH]
+
+MODE is a mode of scenarios/modes.toml that runs the paper's PID controller
+(paper, paper_additions, paper_physiological; default paper, the paper's
+literal PID). The pid.* gains are shared by those modes. Human mode is not
+tuned here: its servo, internal model and reflex gains are not a PID this
+objective fits. Only the scenarios' in-sample (tuning) conditions are used.
 """
 
 import argparse
@@ -33,7 +39,7 @@ sys.path.insert(0, str(ROOT))
 
 from validation import runner  # noqa: E402
 from validation.objective import (EXPERIMENT_RANGE, GAINS, PENALTY, RANGE_WEIGHT,  # noqa: E402
-                                  W_OSCILLATION, Objective)
+                                  W_OSCILLATION, Objective, paper_modes)
 
 MIN_IMPROVEMENT = 1e-3  # s: smaller changes of J are not accepted
 ZERO_START = 0.01       # where a zero default gain starts (log-space search)
@@ -101,7 +107,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--fmu", default=runner.DEFAULT_FMU, type=Path)
     parser.add_argument("--dof", choices=["elbow", "forearm", "both"], default="both")
-    parser.add_argument("--mode", choices=["paper", "human"], default="paper")
+    parser.add_argument("--mode", choices=paper_modes(), default="paper")
     parser.add_argument("--max-evaluations", type=int, default=200)
     parser.add_argument("--unconstrained", action="store_true",
                         help="drop the experiment's movement time range from the objective")

@@ -201,3 +201,97 @@ def activation_range(result, prefix="activation."):
     """(min, max) over all recorded activations."""
     values = [np.asarray(v, float) for k, v in result.items() if k.startswith(prefix)]
     return float(min(np.min(v) for v in values)), float(max(np.max(v) for v in values))
+
+
+def value_at(time, values, t):
+    """The signal's value at the first sample at or after t."""
+    time, values = np.asarray(time, float), np.asarray(values, float)
+    idx = np.flatnonzero(time >= t - 1e-12)
+    return float(values[idx[0]]) if idx.size else None
+
+
+def effective_stiffness(time, angle, t0, moment, delay=0.15):
+    """ΔM/Δθ (N·m/rad) of a moment step `moment` at t0 (> 0: in the direction
+    of increasing angle): moment / (θ(t0 + delay) − θ(t0)); None if the angle
+    did not move."""
+    d = value_at(time, angle, t0 + delay) - value_at(time, angle, t0)
+    return float(moment / d) if d != 0 else None
+
+
+def overshoot_ratio(time, angle, t0, t1, window=STEADY_STATE_WINDOW):
+    """How far a step response passes its final value (the mean over the last
+    `window` before t1), as a share of its largest excursion from it: with d =
+    angle − final, the largest excursion is d at t_m (max |d| in [t0, t1]);
+    the overshoot is the largest d of the opposite sign after t_m. 0 for a
+    response that approaches its final value from one side (not underdamped)."""
+    time, angle = np.asarray(time, float), np.asarray(angle, float)
+    mask = _window(time, t0, t1)
+    t, a = time[mask], angle[mask]
+    final = float(np.mean(angle[_window(time, t1 - window, t1)]))
+    d = a - final
+    k = int(np.argmax(np.abs(d)))
+    if d[k] == 0:
+        return 0.0
+    beyond = -np.sign(d[k]) * d[k:]
+    return float(max(0.0, np.max(beyond)) / abs(d[k]))
+
+
+def largest_excursion(time, angle, t0, t1):
+    """Largest |angle − angle(t0)| in [t0, t1]."""
+    a0 = value_at(time, angle, t0)
+    return float(np.max(np.abs(np.asarray(angle, float)[_window(time, t0, t1)] - a0)))
+
+
+def decay_ratio(time, angle, t0, t1, window=OSCILLATION_WINDOW):
+    """Peak-to-peak over the last `window` before t1 as a share of the largest
+    excursion from angle(t0) in [t0, t1]: small for a decaying response."""
+    excursion = largest_excursion(time, angle, t0, t1)
+    if excursion == 0:
+        return 0.0
+    return residual_oscillation(time, angle, t1, window) / excursion
+
+
+def first_change(time, signals, t0, threshold=1e-6):
+    """First sample time after t0 at which any of the signals differs from its
+    value at t0 by more than `threshold`; None if none does."""
+    time = np.asarray(time, float)
+    k0 = int(np.flatnonzero(time >= t0 - 1e-12)[0])
+    first = None
+    for s in signals:
+        s = np.asarray(s, float)
+        idx = np.flatnonzero(np.abs(s[k0 + 1:] - s[k0]) > threshold)
+        if idx.size:
+            t = float(time[k0 + 1 + idx[0]])
+            first = t if first is None else min(first, t)
+    return first
+
+
+def latency(time, signals, t0, threshold=1e-6):
+    """first_change − t0 (s): how long after an event at t0 the signals
+    (e.g. the activations) respond; None if they never do."""
+    t = first_change(time, signals, t0, threshold)
+    return None if t is None else float(t - t0)
+
+
+def max_drift(time, values, t0=None, t1=None):
+    """Largest |x(t) − x(t0)| in [t0, t1] (the first sample of the window is
+    the reference)."""
+    v = np.asarray(values, float)[_window(time, t0, t1)]
+    return float(np.max(np.abs(v - v[0])))
+
+
+def first_motion(time, angle, t0, threshold=1e-3):
+    """Direction of the first motion after t0: +1 if the angle first leaves
+    angle(t0) ± threshold upward (flexion, pronation), −1 downward; None if it
+    stays within."""
+    time, angle = np.asarray(time, float), np.asarray(angle, float)
+    mask = _window(time, t0)
+    d = angle[mask] - value_at(time, angle, t0)
+    idx = np.flatnonzero(np.abs(d) > threshold)
+    return float(np.sign(d[idx[0]])) if idx.size else None
+
+
+def peak_to_peak(time, values, t0=None, t1=None):
+    """max − min in [t0, t1]."""
+    v = np.asarray(values, float)[_window(time, t0, t1)]
+    return float(np.max(v) - np.min(v))

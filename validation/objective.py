@@ -19,11 +19,15 @@ movements are the flexion and back of scenario 1 (overshoot there: the
 excursion below the initial angle after the return) and the three steps of
 scenario 2; for the forearm, the three pronation/supination steps of
 scenario 4b plus W · the pronation deviation during the fast flexion of
-scenario 4a. For the elbow also the holding of scenario 0 (90° against
+scenario 1. For the elbow also the holding of scenario 0 (90° against
 gravity with 2 kg in the hand): a steady-state error above its 1e-3 rad
 counts as a failed movement, so that the integral gain still removes the
-holding error (issue 2). Used by tools/tune_pid.py and by the report (J at
-the FMU's defaults).
+holding error (issue 2). Every scenario runs in its in-sample (tuning)
+condition only: the out-of-sample variants stay out of the tuning. Used by
+tools/tune_pid.py and by the report (J at the FMU's defaults), for the modes
+of modes.toml that run the paper's controller (`controller = "paper"`): the
+human mode's design (servo, internal model, reflex gains) is not a PID this
+objective can tune.
 """
 
 import math
@@ -39,11 +43,24 @@ MARGIN = 0.02         # s kept inside that range, so the result does not sit on 
 GAINS = ("kp", "ki", "kd")
 
 
-def _scenario(name):
-    for s in runner.load_scenarios():
-        if s.name == name:
-            return s
-    raise LookupError(f"scenario {name} not found in {runner.SCENARIO_DIR}")
+def _scenario(name, mode):
+    """The scenario in its (first) in-sample condition for the mode, resolved."""
+    s = runner.scenario_named(name)
+    variant = next(v for v in s.variants if s.sample_of(v, mode) == "tuning")
+    resolved = s.resolve(variant, mode)
+    resolved.variant_parameters = substitute_all(variant.get("parameters", {}), resolved.let)
+    resolved.variant_inputs = substitute_all(variant.get("inputs", {}), resolved.let)
+    return resolved
+
+
+def substitute_all(values, let):
+    return runner.substitute(dict(values), let)
+
+
+def paper_modes(modes=None):
+    """The modes of modes.toml that run the paper's controller."""
+    modes = modes or runner.load_modes()
+    return [name for name, c in modes.items() if c.get("controller", name) == "paper"]
 
 
 class Objective:
@@ -52,23 +69,24 @@ class Objective:
         self.fixed = dict(fixed or {})
         self.constrained = constrained
         modes = runner.load_modes()
-        items = fmu.mode_items()
-        if mode not in items:
-            raise LookupError(f"the FMU's controller.mode has no item {mode!r} (has {list(items)})")
-        self.base = {k: v for k, v in {**modes[mode]["parameters"],
-                                       "controller.mode": items[mode]}.items() if fmu.has(k)}
-        self.prefix = "pid" if mode == "paper" else "human.pid"
+        if mode not in paper_modes(modes):
+            raise LookupError(f"mode {mode!r} does not run the paper's PID controller "
+                              f"(those that do: {paper_modes(modes)})")
+        self.base = runner.mode_parameters(fmu, modes[mode], mode)
+        if self.base is None:
+            raise LookupError(f"the FMU's controller.mode has no item for {mode!r} "
+                              f"(has {list(fmu.mode_items())})")
+        self.prefix = "pid"
         self.names = [f"{self.prefix}.{dof}.{g}" for g in GAINS]
         for n in self.names:
             if not fmu.has(n):
                 raise LookupError(f"the FMU has no parameter {n}")
         if dof == "elbow":
-            self.scenarios = [_scenario("fast_flexion"), _scenario("two_positions")]
-            if mode == "paper":
-                self.scenarios.append(_scenario("holding"))
+            self.scenarios = [_scenario("fast_flexion", mode), _scenario("two_positions", mode),
+                              _scenario("holding", mode)]
         else:
-            self.scenarios = [_scenario("elbow_hold_during_pronation"),
-                              _scenario("pronation_hold_during_flexion")]
+            self.scenarios = [_scenario("elbow_hold_during_pronation", mode),
+                              _scenario("fast_flexion", mode)]
         self.evaluations = 0
 
     def defaults(self):
@@ -81,15 +99,16 @@ class Objective:
         movement, oscillation, failures, detail = 0.0, 0.0, 0, {}
         outside = 0.0
         for s in self.scenarios:
-            r = self.fmu.simulate(s, p)
+            r = self.fmu.simulate(s, {**s.variant_parameters, **p}, s.variant_inputs)
             t = r["time"]
             if not m.all_finite(r):
                 return {"J": math.inf, "failures": 1}
             for spec in s.analysis:
-                if spec["kind"] == "flexion_and_back":
+                if spec["kind"] == "flexion_and_back" and self.dof == "elbow":
                     angle = r["elbow.angle"]
                     fb = m.flexion_and_back(t, angle, spec["initial"], spec["t0"])
-                    back = m.overshoot(t, angle, 1.8, spec["initial"], fb["end"] or spec["t0"])
+                    back = m.overshoot(t, angle, spec["initial"] + 1.6, spec["initial"],
+                                       fb["end"] or spec["t0"])
                     res = m.residual_oscillation(t, angle, s.stop_time)
                     detail["flexion_and_back"] = {**fb, "undershoot": back,
                                                   "residual_oscillation": res}
