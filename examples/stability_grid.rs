@@ -17,7 +17,11 @@ use activearm::model::{Arm, ControllerMode, Inputs, Parameters};
 const DELAYS: [f64; 3] = [0.015, 0.025, 0.05];
 const ELBOW: [f64; 5] = [0.2, 0.7, 1.2, 1.7, 2.2];
 const PRONATION: [f64; 3] = [-1.0, 0.0, 1.0];
-const SHOULDER: [f64; 3] = [0.0, std::f64::consts::FRAC_PI_4, std::f64::consts::FRAC_PI_2];
+const SHOULDER: [f64; 3] = [
+    0.0,
+    std::f64::consts::FRAC_PI_4,
+    std::f64::consts::FRAC_PI_2,
+];
 const PAYLOAD: [f64; 3] = [0.0, 1.0, 2.0];
 const COCONTRACTION: [f64; 3] = [0.0, 0.25, 0.5];
 /// A growth rate this close to 0 is a neutral mode: a saturated muscle's
@@ -36,7 +40,10 @@ fn main() {
     let mut summary = String::from(
         "| mode | neural_delay (s) | cells | decaying (< 0) | neutral (|λ| < 1e-3) | growing | worst growth (1/s) | gains adapted |\n|---|---|---|---|---|---|---|---|\n",
     );
-    for (mode, name) in [(ControllerMode::Human, "human"), (ControllerMode::Paper, "paper")] {
+    for (mode, name) in [
+        (ControllerMode::Human, "human"),
+        (ControllerMode::Paper, "paper"),
+    ] {
         for delay in DELAYS {
             let (mut cells, mut decaying, mut neutral, mut growing, mut adapted) = (0, 0, 0, 0, 0);
             let mut worst = (f64::NEG_INFINITY, String::new());
