@@ -173,6 +173,24 @@ impl Table {
         );
     }
 
+    /// A Boolean parameter (fixed).
+    fn boolean(
+        &mut self,
+        name: &str,
+        description: &str,
+        get: fn(&Parameters) -> bool,
+        set: fn(&mut Parameters, bool),
+    ) {
+        let kind = Kind::Boolean(BooleanAccess { get, set });
+        self.push(
+            name,
+            description,
+            Causality::Parameter,
+            Variability::Fixed,
+            kind,
+        );
+    }
+
     #[allow(clippy::too_many_arguments)]
     fn input(
         &mut self,
@@ -505,34 +523,30 @@ fn build() -> Vec<Variable> {
         |p| p.shoulder_flexion,
         |p, v| p.shoulder_flexion = v,
     );
-    t.push("activation_dynamics.enabled",
+    t.boolean(
+        "activation_dynamics.enabled",
         "First-order activation dynamics from excitation to active state (false: the paper's direct setting)",
-        Parameter, Fixed,
-        Kind::Boolean(BooleanAccess {
-            get: |p| p.activation_dynamics_enabled,
-            set: |p, v| p.activation_dynamics_enabled = v,
-        }));
-    t.push("controller.adapt_gains",
+        |p| p.activation_dynamics_enabled,
+        |p, v| p.activation_dynamics_enabled = v,
+    );
+    t.boolean(
+        "controller.adapt_gains",
         "At initialization, scale the feedback gains (kp and ki together, kd apart) when the linearised closed loop at the start posture would not decay at 0.3 1/s; false: use them as given (a warning says when they are unstable)",
-        Parameter, Fixed,
-        Kind::Boolean(BooleanAccess {
-            get: |p| p.controller_adapt_gains,
-            set: |p, v| p.controller_adapt_gains = v,
-        }));
-    t.push("pid.derivative_filter",
+        |p| p.controller_adapt_gains,
+        |p, v| p.controller_adapt_gains = v,
+    );
+    t.boolean(
+        "pid.derivative_filter",
         "Filter the PID derivative term with pid.derivative_filter_time (false: the paper's plain derivative)",
-        Parameter, Fixed,
-        Kind::Boolean(BooleanAccess {
-            get: |p| p.pid_derivative_filter,
-            set: |p, v| p.pid_derivative_filter = v,
-        }));
-    t.push("pid.anti_windup",
+        |p| p.pid_derivative_filter,
+        |p, v| p.pid_derivative_filter = v,
+    );
+    t.boolean(
+        "pid.anti_windup",
         "Conditional-integration anti-windup of the PID integral (false: the paper's plain integral)",
-        Parameter, Fixed,
-        Kind::Boolean(BooleanAccess {
-            get: |p| p.pid_anti_windup,
-            set: |p, v| p.pid_anti_windup = v,
-        }));
+        |p| p.pid_anti_windup,
+        |p, v| p.pid_anti_windup = v,
+    );
     t.parameter(
         "activation_dynamics.activation_time_constant",
         "s",
