@@ -109,7 +109,10 @@ fn direct_setting_feeds_through_exactly_as_declared() {
     // in one of them, and no undeclared pair in either.
     let mut shown = check(direct(ControllerMode::Paper));
     shown.extend(check(direct(ControllerMode::Human)));
-    for output in variables().iter().filter(|v| v.causality == Causality::Output) {
+    for output in variables()
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+    {
         for input in direct_inputs(output) {
             assert!(
                 shown.contains(&(output.name.clone(), input.to_string())),
