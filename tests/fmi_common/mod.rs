@@ -158,8 +158,9 @@ impl Fmu {
 
     /// Set up (start 0, no stop time) and initialized, for configurations
     /// beyond the tuned ones (extreme parameters): fmi2ExitInitializationMode
-    /// may warn that the closed loop at the start posture is unstable, and
-    /// must not fail or warn for anything else. Returns its status.
+    /// may warn that the closed loop at the start posture is unstable or that
+    /// the hold has no reserve, and must not fail or warn for anything else.
+    /// Returns its status.
     pub fn initialize_allowing_instability(&self) -> fmi2Status {
         let status = unsafe {
             assert_eq!(
@@ -175,6 +176,9 @@ impl Fmu {
                 self.log.has(
                     fmi2Status::fmi2Warning,
                     &["fmi2ExitInitializationMode", "unstable"]
+                ) || self.log.has(
+                    fmi2Status::fmi2Warning,
+                    &["fmi2ExitInitializationMode", "no reserve"]
                 ),
                 "a warning other than the stability analysis': {:?}",
                 self.log.entries()
