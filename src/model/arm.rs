@@ -471,42 +471,40 @@ impl Arm {
         (apply(elbow), apply(forearm))
     }
 
-    /// The feedback gains before [`FeedbackScale`].
+    /// The feedback gains before [`FeedbackScale`]: the mode's
+    /// ([`Parameters::feedback_gains`]); human mode's are for the arm alone,
+    /// carried over to this one by the inertia ratio (the internal model
+    /// knows the payload and the segment masses), then raised with
+    /// co-contraction. (They are not scaled with the delay: the stability
+    /// analysis over the posture grid finds the same gains best for
+    /// 15–50 ms, the activation dynamics' lag dominating the loop's.)
     fn given_feedback_gains(&self) -> (crate::model::PidGains, crate::model::PidGains) {
         let p = &self.parameters;
-        match p.controller_mode {
-            ControllerMode::Paper => (p.pid_elbow, p.pid_forearm),
-            ControllerMode::Human => {
-                // Gains for the arm alone, carried over to this one by the
-                // inertia ratio (the internal model knows the payload and the
-                // segment masses), then raised with co-contraction. (They are
-                // not scaled with the delay: the stability analysis over the
-                // posture grid finds the same gains best for 15–50 ms, the
-                // activation dynamics' lag dominating the loop's.)
-                let reference = SegmentInertia::new(1.0, 0.0);
-                let segments = &self.physics.segments;
-                let cocontraction =
-                    1.0 + p.human_reflex_cocontraction_gain * self.inputs.cocontraction;
-                let scaled = |g: crate::model::PidGains, inertia_ratio: f64| {
-                    let factor = cocontraction * inertia_ratio;
-                    crate::model::PidGains {
-                        kp: g.kp * factor,
-                        ki: g.ki * factor,
-                        kd: g.kd * factor,
-                    }
-                };
-                (
-                    scaled(
-                        p.human_pid_elbow,
-                        segments.elbow_inertia_axisymmetric / reference.elbow_inertia_axisymmetric,
-                    ),
-                    scaled(
-                        p.human_pid_forearm,
-                        segments.forearm_axial_inertia / reference.forearm_axial_inertia,
-                    ),
-                )
-            }
+        let (elbow, forearm) = p.feedback_gains();
+        if p.controller_mode == ControllerMode::Paper {
+            return (elbow, forearm);
         }
+        let reference = SegmentInertia::new(1.0, 0.0);
+        let segments = &self.physics.segments;
+        let cocontraction = 1.0 + p.human_reflex_cocontraction_gain * self.inputs.cocontraction;
+        let scaled = |g: crate::model::PidGains, inertia_ratio: f64| {
+            let factor = cocontraction * inertia_ratio;
+            crate::model::PidGains {
+                kp: g.kp * factor,
+                ki: g.ki * factor,
+                kd: g.kd * factor,
+            }
+        };
+        (
+            scaled(
+                elbow,
+                segments.elbow_inertia_axisymmetric / reference.elbow_inertia_axisymmetric,
+            ),
+            scaled(
+                forearm,
+                segments.forearm_axial_inertia / reference.forearm_axial_inertia,
+            ),
+        )
     }
 
     /// Rejects a set-up whose state or outputs are not finite.
@@ -603,22 +601,6 @@ impl Arm {
             self.inputs = inputs;
             self.invalidate_outputs();
         }
-        Ok(())
-    }
-
-    /// Sets the inputs before the start and settles the arm under them
-    /// again (the FMU's initialization mode: inputs set there are start
-    /// inputs, and the arm starts at rest under them).
-    pub fn set_start_inputs(&mut self, inputs: Inputs) -> Result<(), SetupError> {
-        inputs.validate()?;
-        self.inputs = inputs;
-        self.time = self.start_time;
-        self.delay_line = DelayLine::settled(
-            self.start_time,
-            Command::default(),
-            self.delay_line.len().max(16),
-        );
-        self.settle();
         Ok(())
     }
 
@@ -744,7 +726,7 @@ impl Arm {
         let elbow_inertia = segments.elbow_inertia_axisymmetric;
         let axial_inertia = segments.forearm_axial_inertia;
         let mut omega = 0.0_f64;
-        let mut motions = vec_of_two(state.joint_motion(), state.model.joint_motion());
+        let mut motions = [state.joint_motion(), state.model.joint_motion()];
         if !self.parameters.live_parts().internal_model {
             motions[1] = motions[0];
         }
@@ -1114,9 +1096,4 @@ fn feedback_excitations(
     let (elbow_scale, forearm_scale) = allocation.feedback_moment_scale();
     let with = allocation.active(elbow_output * elbow_scale, forearm_output * forearm_scale);
     std::array::from_fn(|m| with[m] - wanted[m])
-}
-
-/// The two joint motions the end stops are checked at.
-fn vec_of_two(a: JointMotion, b: JointMotion) -> [JointMotion; 2] {
-    [a, b]
 }

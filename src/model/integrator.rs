@@ -3,19 +3,9 @@
 use super::state::{LiveParts, State};
 
 /// One RK4 step of size `h` from (`time`, `state`) for the rate function
-/// `rate`, advancing the `live` parts of the state.
-pub fn rk4_step(
-    rate: impl Fn(f64, &State) -> State,
-    time: f64,
-    state: &State,
-    h: f64,
-    live: LiveParts,
-) -> State {
-    let k1 = rate(time, state);
-    rk4_step_from(&rate, time, state, &k1, h, live)
-}
-
-/// [`rk4_step`] with the rate at the step's start, `k1`, already evaluated.
+/// `rate`, advancing the `live` parts of the state, with the rate at the
+/// step's start, `k1`, already evaluated (the caller needs it for the
+/// command it records).
 pub fn rk4_step_from(
     rate: &impl Fn(f64, &State) -> State,
     time: f64,

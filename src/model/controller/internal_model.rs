@@ -252,24 +252,3 @@ impl Allocation {
         active
     }
 }
-
-/// The active state (0–1) of each muscle for the desired motion (see
-/// [`Allocation`]).
-pub fn active_states_for(
-    physics: &Physics,
-    shoulder_flexion: f64,
-    strength_scale: f64,
-    cocontraction: f64,
-    elbow: &DesiredMotion,
-    forearm: &DesiredMotion,
-) -> [f64; MUSCLE_COUNT] {
-    Allocation::new(
-        physics,
-        shoulder_flexion,
-        strength_scale,
-        cocontraction,
-        elbow,
-        forearm,
-    )
-    .active(0.0, 0.0)
-}

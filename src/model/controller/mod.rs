@@ -9,7 +9,7 @@ pub mod muscle_roles;
 pub mod pid;
 pub mod voluntary;
 
-pub use internal_model::{active_states_for, Allocation, DesiredMotion};
-pub use muscle_roles::{excitations, smooth_excitations, MUSCLE_ROLES};
+pub use internal_model::{Allocation, DesiredMotion};
+pub use muscle_roles::{excitations, MUSCLE_ROLES};
 pub use pid::{pid_output, PidOptions, PidOutput};
 pub use voluntary::{desired_acceleration, soft_limit, target_velocity, ServoGains, ServoInput};

@@ -2,7 +2,6 @@
 //! signal into its two antagonist groups and, for two DOFs, adds or
 //! subtracts the signals per muscle by its role.
 
-use super::internal_model::RESTING_TONE;
 use crate::model::muscle::{MuscleId, MUSCLE_COUNT};
 
 /// A muscle's role in each DOF: +1 agonist of the positive direction
@@ -48,17 +47,4 @@ pub fn excitations(
 /// The role of one muscle.
 pub fn muscle_role(muscle: MuscleId) -> MuscleRole {
     MUSCLE_ROLES[muscle.index()]
-}
-
-/// Human mode's feedback excitation of each muscle (0–1): the role-signed
-/// sum of the two PID outputs as in [`excitations`], its clamp at 0 made
-/// smooth with the resting tone ((√(x² + ε²) + x)/2 with ε = 2·tone: the
-/// tone where the sum is zero), so that the reflex hands over between
-/// antagonists without a corner.
-pub fn smooth_excitations(elbow_output: f64, forearm_output: f64) -> [f64; MUSCLE_COUNT] {
-    let width = 2.0 * RESTING_TONE;
-    MUSCLE_ROLES.map(|r| {
-        let sum = r.elbow * elbow_output + r.forearm * forearm_output;
-        (0.5 * ((sum * sum + width * width).sqrt() + sum)).min(1.0)
-    })
 }
