@@ -669,6 +669,22 @@ fn build() -> Vec<Variable> {
         |p, v| p.human_servo_elbow.negative_acceleration = v,
     );
     t.parameter(
+        "human.servo.elbow.flexion_speed",
+        "rad/s",
+        ranges::HUMAN_SPEED,
+        "Human mode, elbow servo: largest speed asked in the flexion direction",
+        |p| p.human_servo_elbow.positive_speed,
+        |p, v| p.human_servo_elbow.positive_speed = v,
+    );
+    t.parameter(
+        "human.servo.elbow.extension_speed",
+        "rad/s",
+        ranges::HUMAN_SPEED,
+        "Human mode, elbow servo: largest speed asked in the extension direction (a return is planned to a moderate speed)",
+        |p| p.human_servo_elbow.negative_speed,
+        |p, v| p.human_servo_elbow.negative_speed = v,
+    );
+    t.parameter(
         "human.servo.forearm.position_gain",
         "1/s",
         ranges::HUMAN_SERVO_GAIN,
@@ -699,6 +715,22 @@ fn build() -> Vec<Variable> {
         "Human mode, forearm servo: largest acceleration asked in the supination direction",
         |p| p.human_servo_forearm.negative_acceleration,
         |p, v| p.human_servo_forearm.negative_acceleration = v,
+    );
+    t.parameter(
+        "human.servo.forearm.pronation_speed",
+        "rad/s",
+        ranges::HUMAN_SPEED,
+        "Human mode, forearm servo: largest speed asked in the pronation direction",
+        |p| p.human_servo_forearm.positive_speed,
+        |p, v| p.human_servo_forearm.positive_speed = v,
+    );
+    t.parameter(
+        "human.servo.forearm.supination_speed",
+        "rad/s",
+        ranges::HUMAN_SPEED,
+        "Human mode, forearm servo: largest speed asked in the supination direction",
+        |p| p.human_servo_forearm.negative_speed,
+        |p, v| p.human_servo_forearm.negative_speed = v,
     );
     t.parameter(
         "human.reflex_cocontraction_gain",

@@ -439,6 +439,7 @@ impl Arm {
             p.shoulder_flexion,
             p.muscle_strength_scale,
             self.inputs.cocontraction,
+            self.reserve_limit(),
             &still(rest.elbow_angle),
             &still(rest.forearm_angle),
         )
@@ -472,39 +473,28 @@ impl Arm {
     }
 
     /// The feedback gains before [`FeedbackScale`]: the mode's
-    /// ([`Parameters::feedback_gains`]); human mode's are for the arm alone,
-    /// carried over to this one by the inertia ratio (the internal model
-    /// knows the payload and the segment masses), then raised with
-    /// co-contraction. (They are not scaled with the delay: the stability
-    /// analysis over the posture grid finds the same gains best for
-    /// 15–50 ms, the activation dynamics' lag dominating the loop's.)
+    /// ([`Parameters::feedback_gains`]), in human mode raised with
+    /// co-contraction. They are not scaled with the arm's inertia (payload,
+    /// segment masses): the linearised loop at the impedance posture decays
+    /// faster with the same gains under a payload (slowest decay 2.7, 4.3,
+    /// 3.2 1/s for 0, 1, 2 kg at 25 ms, relaxed) than with gains raised by
+    /// the inertia ratio (2.7, 1.0, 0.8 1/s), the muscles' own stiffness and
+    /// damping not growing with the payload; nor with the delay (the posture grid's
+    /// analysis finds the same gains best for 15–50 ms). Where they do not
+    /// suit a configuration, `controller.adapt_gains` scales them.
     fn given_feedback_gains(&self) -> (crate::model::PidGains, crate::model::PidGains) {
         let p = &self.parameters;
         let (elbow, forearm) = p.feedback_gains();
         if p.controller_mode == ControllerMode::Paper {
             return (elbow, forearm);
         }
-        let reference = SegmentInertia::new(1.0, 0.0);
-        let segments = &self.physics.segments;
-        let cocontraction = 1.0 + p.human_reflex_cocontraction_gain * self.inputs.cocontraction;
-        let scaled = |g: crate::model::PidGains, inertia_ratio: f64| {
-            let factor = cocontraction * inertia_ratio;
-            crate::model::PidGains {
-                kp: g.kp * factor,
-                ki: g.ki * factor,
-                kd: g.kd * factor,
-            }
+        let factor = 1.0 + p.human_reflex_cocontraction_gain * self.inputs.cocontraction;
+        let scaled = |g: crate::model::PidGains| crate::model::PidGains {
+            kp: g.kp * factor,
+            ki: g.ki * factor,
+            kd: g.kd * factor,
         };
-        (
-            scaled(
-                elbow,
-                segments.elbow_inertia_axisymmetric / reference.elbow_inertia_axisymmetric,
-            ),
-            scaled(
-                forearm,
-                segments.forearm_axial_inertia / reference.forearm_axial_inertia,
-            ),
-        )
+        (scaled(elbow), scaled(forearm))
     }
 
     /// Rejects a set-up whose state or outputs are not finite.
@@ -801,6 +791,7 @@ impl Arm {
         let motion = model.joint_motion();
         let (elbow_target, forearm_target) = self.clamped_targets();
         let knee = self.knee();
+        let reserve = self.reserve_limit();
         let servo = |accelerations: (f64, f64)| -> Allocation {
             let input = |target, estimate, angle, velocity, acceleration| ServoInput {
                 target,
@@ -836,6 +827,7 @@ impl Arm {
                 p.shoulder_flexion,
                 p.muscle_strength_scale,
                 self.inputs.cocontraction,
+                reserve,
                 &DesiredMotion {
                     angle: motion.elbow_angle,
                     velocity: motion.elbow_velocity,

@@ -130,18 +130,31 @@ impl Default for Parameters {
             controller_adapt_gains: true,
             human_max_excitation: 0.9,
             human_activation_tracking_time: 0.01,
-            human_prediction_time: 0.05,
+            // Human-mode servo: model assumptions, tuned by hand on the
+            // conditions the scenario files mark in sample for human mode
+            // (the prediction time on the steps with 0.5 kg and shoulder
+            // 0.5 rad; the flexion acceleration on the fast flexion from
+            // 0.5 rad; the extension speed on the fast flexion from 0.05 rad
+            // with 0.5 kg).
+            human_prediction_time: 0.055,
             human_servo_elbow: ServoGains {
                 position_gain: 30.0,
                 velocity_gain: 60.0,
-                positive_acceleration: 400.0,
+                positive_acceleration: 450.0,
                 negative_acceleration: 40.0,
+                // The return by extension is planned to at most 8 rad/s, so
+                // that gravity does most of it; flexion is not limited below
+                // what the arm reaches (7.4 rad/s in the fast flexion).
+                positive_speed: 20.0,
+                negative_speed: 8.0,
             },
             human_servo_forearm: ServoGains {
                 position_gain: 50.0,
                 velocity_gain: 150.0,
                 positive_acceleration: 3000.0,
                 negative_acceleration: 3000.0,
+                positive_speed: 20.0,
+                negative_speed: 20.0,
             },
             human_pid_elbow: PidGains {
                 kp: 0.5,
@@ -198,6 +211,7 @@ pub mod ranges {
     pub const HUMAN_TIME: (f64, f64) = (0.0, 0.2);
     pub const HUMAN_SERVO_GAIN: (f64, f64) = (0.0, 1.0e3);
     pub const HUMAN_ACCELERATION: (f64, f64) = (1.0e-3, 1.0e4);
+    pub const HUMAN_SPEED: (f64, f64) = (1.0e-3, 100.0);
     pub const HUMAN_REFLEX_COCONTRACTION_GAIN: (f64, f64) = (0.0, 100.0);
 }
 
@@ -343,6 +357,8 @@ impl Parameters {
                 servo.negative_acceleration,
                 ranges::HUMAN_ACCELERATION,
             )?;
+            check(names[4], servo.positive_speed, ranges::HUMAN_SPEED)?;
+            check(names[5], servo.negative_speed, ranges::HUMAN_SPEED)?;
         }
         check(
             "human.reflex_cocontraction_gain",

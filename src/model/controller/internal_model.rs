@@ -58,8 +58,61 @@ pub struct Allocation {
 
 impl Allocation {
     /// The allocation for the desired motion of both joints, on top of the
-    /// co-contraction level (balanced: see below).
+    /// co-contraction level (balanced: see [`Allocation::at_cocontraction`]),
+    /// the level reduced where it would leave a muscle above `reserve`
+    /// (its active state, 0–1) for the motion: co-contraction takes only the
+    /// room the task leaves (a muscle that holds the posture near its limit
+    /// cannot co-contract on top, and a saturated muscle has no feedback
+    /// left), so that at such postures the feedback keeps its authority.
+    /// The largest level that keeps every muscle within the reserve is found
+    /// from the allocations without and with the asked co-contraction (each
+    /// muscle's active state is nearly linear in the level), and is never
+    /// raised above the asked one.
     pub fn new(
+        physics: &Physics,
+        shoulder_flexion: f64,
+        strength_scale: f64,
+        cocontraction: f64,
+        reserve: f64,
+        elbow: &DesiredMotion,
+        forearm: &DesiredMotion,
+    ) -> Self {
+        let at = |level: f64| {
+            Self::at_cocontraction(
+                physics,
+                shoulder_flexion,
+                strength_scale,
+                level,
+                elbow,
+                forearm,
+            )
+        };
+        let asked = at(cocontraction);
+        if cocontraction <= 0.0 {
+            return asked;
+        }
+        let with = asked.active(0.0, 0.0);
+        if with.iter().all(|&a| a <= reserve) {
+            return asked;
+        }
+        let without = at(0.0).active(0.0, 0.0);
+        let share = (0..MUSCLE_COUNT)
+            .filter(|&m| with[m] > reserve)
+            .map(|m| {
+                let growth = with[m] - without[m];
+                if growth > 0.0 {
+                    ((reserve - without[m]) / growth).clamp(0.0, 1.0)
+                } else {
+                    1.0
+                }
+            })
+            .fold(1.0, f64::min);
+        at(cocontraction * share)
+    }
+
+    /// The allocation on top of the given co-contraction level (balanced:
+    /// see below).
+    fn at_cocontraction(
         physics: &Physics,
         shoulder_flexion: f64,
         strength_scale: f64,

@@ -20,17 +20,25 @@ pub struct ServoGains {
     /// Largest acceleration asked in the negative direction (extension,
     /// supination), rad/s².
     pub negative_acceleration: f64,
+    /// Largest speed asked in the positive direction (rad/s).
+    pub positive_speed: f64,
+    /// Largest speed asked in the negative direction (rad/s): a return by
+    /// extension is planned to a moderate speed, so gravity does most of it
+    /// and the triceps is not driven against its force–velocity limit.
+    pub negative_speed: f64,
 }
 
-/// The FMU names of a servo's four gains (`dof`: "elbow" or "forearm"), in
+/// The FMU names of a servo's six gains (`dof`: "elbow" or "forearm"), in
 /// [`ServoGains`] field order.
-pub fn servo_variable_names(dof: &str) -> [&'static str; 4] {
+pub fn servo_variable_names(dof: &str) -> [&'static str; 6] {
     if dof == "elbow" {
         [
             "human.servo.elbow.position_gain",
             "human.servo.elbow.velocity_gain",
             "human.servo.elbow.flexion_acceleration",
             "human.servo.elbow.extension_acceleration",
+            "human.servo.elbow.flexion_speed",
+            "human.servo.elbow.extension_speed",
         ]
     } else {
         [
@@ -38,6 +46,8 @@ pub fn servo_variable_names(dof: &str) -> [&'static str; 4] {
             "human.servo.forearm.velocity_gain",
             "human.servo.forearm.pronation_acceleration",
             "human.servo.forearm.supination_acceleration",
+            "human.servo.forearm.pronation_speed",
+            "human.servo.forearm.supination_speed",
         ]
     }
 }
@@ -70,19 +80,22 @@ pub struct ServoInput {
 
 /// The acceleration (rad/s²) the servo asks of the joint, looking
 /// `prediction_time` seconds ahead: toward the braking curve of the opposite
-/// direction's acceleration limit, within both limits.
+/// direction's acceleration limit and below the direction's speed limit,
+/// within both acceleration limits.
 pub fn desired_acceleration(gains: &ServoGains, input: &ServoInput, prediction_time: f64) -> f64 {
     let t = prediction_time;
     let angle = input.angle + input.velocity * t + 0.5 * input.acceleration * t * t;
     let velocity = input.velocity + input.acceleration * t;
     let remaining = input.target - angle;
-    let deceleration = if remaining >= 0.0 {
-        gains.negative_acceleration
+    let (deceleration, speed_limit) = if remaining >= 0.0 {
+        (gains.negative_acceleration, gains.positive_speed)
     } else {
-        gains.positive_acceleration
+        (gains.positive_acceleration, gains.negative_speed)
     };
     let distance = remaining.abs();
-    let speed = (gains.position_gain * distance).min((2.0 * deceleration * distance).sqrt());
+    let speed = (gains.position_gain * distance)
+        .min((2.0 * deceleration * distance).sqrt())
+        .min(speed_limit);
     (gains.velocity_gain * (input.target_velocity + remaining.signum() * speed - velocity))
         .clamp(-gains.negative_acceleration, gains.positive_acceleration)
 }
@@ -110,6 +123,8 @@ mod tests {
             velocity_gain: 30.0,
             positive_acceleration: 100.0,
             negative_acceleration: 50.0,
+            positive_speed: 20.0,
+            negative_speed: 20.0,
         };
         let at_rest = ServoInput {
             target: 1.0,
@@ -130,6 +145,24 @@ mod tests {
             acceleration: 0.0,
         };
         assert!(desired_acceleration(&gains, &on_curve, 0.0).abs() < 1e-9);
+        // Far from the target the speed limit holds: moving at it, no
+        // acceleration is asked; slower, it accelerates.
+        let slow_return = ServoGains {
+            negative_speed: 2.0,
+            ..gains
+        };
+        let far = ServoInput {
+            target: -1.0,
+            angle: 1.0,
+            velocity: -2.0,
+            ..at_rest
+        };
+        assert!(desired_acceleration(&slow_return, &far, 0.0).abs() < 1e-9);
+        let starting = ServoInput {
+            velocity: 0.0,
+            ..far
+        };
+        assert_eq!(desired_acceleration(&slow_return, &starting, 0.0), -50.0);
     }
 
     #[test]
