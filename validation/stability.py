@@ -7,7 +7,7 @@ whether the FMU logged a warning at initialization (the stability check of
 the linearised loop).
 
     .venv/bin/python -m validation.stability [--quick] [--fmu PATH] [--jobs N]
-                                             [--json PATH]
+                                             [--json PATH] [--modes MODE ...]
 
 `--quick` runs the file's [quick] subset (a few seconds; the tests use it).
 The report (validation/report.py) runs the whole grid.
@@ -306,9 +306,11 @@ def main(argv=None):
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--jobs", type=int, default=None)
     parser.add_argument("--json", type=Path, default=None)
+    parser.add_argument("--modes", nargs="+", default=None,
+                        help="run only these modes of the grid (default: the file's modes)")
     args = parser.parse_args(argv)
     t = clock.time()
-    spec, done = run_grid(args.fmu, args.quick, args.jobs)
+    spec, done = run_grid(args.fmu, args.quick, args.jobs, args.modes)
     print_summary(spec, done)
     print(f"{len(done)} runs in {clock.time() - t:.1f} s")
     if args.json:

@@ -51,7 +51,12 @@ const HUMAN_FACTORS: [(f64, f64); 16] = [
     (0.25, 4.0),
     (4.0, 1.0),
 ];
-const PAPER_FACTORS: [(f64, f64); 12] = [
+/// The paper's last four are for the postures where its stiff pronation
+/// loop (kp 40) meets a 50 ms delay (pronation −1 rad, elbow 0.2 or 2.2
+/// rad, no payload or co-contraction): scaling both DOFs' gains by 1/32
+/// still grows at 4.5–5 1/s there, 1/64 on kp/ki with 1/32 on kd decays
+/// at 0.22 1/s (elbow 0.2 rad), 1/128 at 0.17–0.20 1/s.
+const PAPER_FACTORS: [(f64, f64); 16] = [
     (0.5, 0.5),
     (0.25, 0.25),
     (0.125, 0.25),
@@ -64,6 +69,10 @@ const PAPER_FACTORS: [(f64, f64); 12] = [
     (0.015625, 0.125),
     (0.25, 0.5),
     (0.5, 1.0),
+    (0.015625, 0.03125),
+    (0.015625, 0.015625),
+    (0.0078125, 0.03125),
+    (0.0078125, 0.015625),
 ];
 
 /// Share of the voluntary command's limit over which it bends (soft limit).
