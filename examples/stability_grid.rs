@@ -35,7 +35,7 @@ fn main() {
         .position(|a| a == "--csv")
         .and_then(|i| args.get(i + 1));
     let mut csv = String::from(
-        "mode,neural_delay,elbow,pronation,shoulder_flexion,payload,cocontraction,growth_rate,kp_ki_factor,kd_factor\n",
+        "mode,neural_delay,elbow,pronation,shoulder_flexion,payload,cocontraction,growth_rate,elbow_kp_ki_factor,elbow_kd_factor,forearm_kp_ki_factor,forearm_kd_factor\n",
     );
     let mut summary = String::from(
         "| mode | neural_delay (s) | cells | decaying (< 0) | neutral (|λ| < 1e-3) | growing | worst growth (1/s) | gains adapted |\n|---|---|---|---|---|---|---|---|\n",
@@ -78,7 +78,7 @@ fn main() {
                                 } else {
                                     growing += 1;
                                 }
-                                if scale.proportional != 1.0 || scale.derivative != 1.0 {
+                                if !scale.is_given() {
                                     adapted += 1;
                                 }
                                 let cell = format!(
@@ -89,8 +89,9 @@ fn main() {
                                 }
                                 let _ = writeln!(
                                     csv,
-                                    "{name},{delay},{elbow},{pronation},{shoulder},{payload},{cocontraction},{growth},{},{}",
-                                    scale.proportional, scale.derivative
+                                    "{name},{delay},{elbow},{pronation},{shoulder},{payload},{cocontraction},{growth},{},{},{},{}",
+                                    scale.elbow.proportional, scale.elbow.derivative,
+                                    scale.forearm.proportional, scale.forearm.derivative
                                 );
                             }
                         }

@@ -235,11 +235,8 @@ impl Instance {
                      perturbations grow at {:.3} 1/s{}; expect an oscillation. Lower the gains \
                      or the neural delay{}.",
                     scale.growth_rate,
-                    if scale.proportional != 1.0 || scale.derivative != 1.0 {
-                        format!(
-                            " even with kp, ki x {} and kd x {} (controller.adapt_gains)",
-                            scale.proportional, scale.derivative
-                        )
+                    if !scale.is_given() {
+                        format!(" even with {} (controller.adapt_gains)", scale.describe())
                     } else {
                         String::new()
                     },
@@ -252,16 +249,15 @@ impl Instance {
             ))
         } else if let Some(message) = Self::saturation_message(arm) {
             Some((fmi2Status::fmi2Warning, message))
-        } else if scale.proportional != 1.0 || scale.derivative != 1.0 {
+        } else if !scale.is_given() {
             Some((
                 fmi2Status::fmi2OK,
                 format!(
                     "fmi2ExitInitializationMode: controller.adapt_gains scaled {names} \
-                     (kp, ki x {}, kd x {}) for this configuration ({configuration}): the loop \
+                     ({}) for this configuration ({configuration}): the loop \
                      at the start posture now decays at {:.3} 1/s (with the gains as given: \
                      {:.3} 1/s)",
-                    scale.proportional,
-                    scale.derivative,
+                    scale.describe(),
                     -scale.growth_rate,
                     -scale.given_growth_rate
                 ),

@@ -26,7 +26,7 @@ use super::state::State;
 
 /// The slowest decay (1/s) of the linearised closed loop at the start
 /// posture for which the given feedback gains are kept.
-pub const REQUIRED_DECAY_RATE: f64 = 0.3;
+pub const REQUIRED_DECAY_RATE: f64 = 1.0;
 /// Candidate factors (proportional and integral, derivative) on the
 /// feedback gains that `controller.adapt_gains` tries, per mode: human
 /// mode's gains are near right and are tuned either way; the paper's gains
@@ -143,15 +143,48 @@ pub struct ArmSnapshot {
     pub feedback_scale: FeedbackScale,
 }
 
-/// Factors on the feedback gains chosen at initialization (1 and 1 unless
-/// `controller.adapt_gains` changed them), and the growth rate of the
-/// linearised closed loop at the start posture with them.
+/// Factors on one joint's feedback gains.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct FeedbackScale {
+pub struct GainFactors {
     /// Factor on kp and ki.
     pub proportional: f64,
     /// Factor on kd.
     pub derivative: f64,
+}
+
+impl GainFactors {
+    /// The gains as given.
+    pub const ONE: GainFactors = GainFactors {
+        proportional: 1.0,
+        derivative: 1.0,
+    };
+
+    fn is_valid(&self) -> bool {
+        self.proportional.is_finite()
+            && self.proportional > 0.0
+            && self.derivative.is_finite()
+            && self.derivative > 0.0
+    }
+
+    /// These factors on a joint's gains.
+    fn apply(&self, gains: crate::model::PidGains) -> crate::model::PidGains {
+        crate::model::PidGains {
+            kp: gains.kp * self.proportional,
+            ki: gains.ki * self.proportional,
+            kd: gains.kd * self.derivative,
+        }
+    }
+}
+
+/// Factors on each joint's feedback gains chosen at initialization (1 unless
+/// `controller.adapt_gains` changed them), and the growth rate of the
+/// linearised closed loop at the start posture with them.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FeedbackScale {
+    /// Factors on the elbow's gains.
+    pub elbow: GainFactors,
+    /// Factors on the forearm's (pronation/supination) gains.
+    pub forearm: GainFactors,
     /// Largest real part of the closed loop's eigenvalues (1/s).
     pub growth_rate: f64,
     /// The growth rate with the gains as given.
@@ -161,17 +194,29 @@ pub struct FeedbackScale {
 impl FeedbackScale {
     /// The gains as given, not analysed.
     pub const GIVEN: FeedbackScale = FeedbackScale {
-        proportional: 1.0,
-        derivative: 1.0,
+        elbow: GainFactors::ONE,
+        forearm: GainFactors::ONE,
         growth_rate: f64::NAN,
         given_growth_rate: f64::NAN,
     };
 
     fn is_valid(&self) -> bool {
-        self.proportional.is_finite()
-            && self.proportional > 0.0
-            && self.derivative.is_finite()
-            && self.derivative > 0.0
+        self.elbow.is_valid() && self.forearm.is_valid()
+    }
+
+    /// Whether the gains are used as given.
+    pub fn is_given(&self) -> bool {
+        self.elbow == GainFactors::ONE && self.forearm == GainFactors::ONE
+    }
+
+    /// The factors in words, for messages.
+    pub fn describe(&self) -> String {
+        let one = |f: &GainFactors| format!("kp, ki x {}, kd x {}", f.proportional, f.derivative);
+        if self.elbow == self.forearm {
+            one(&self.elbow)
+        } else {
+            format!("elbow {}; forearm {}", one(&self.elbow), one(&self.forearm))
+        }
     }
 }
 
@@ -232,9 +277,11 @@ impl Arm {
     /// the start posture ([`crate::model::stability`]): with
     /// `controller.adapt_gains`, when the loop with the given feedback gains
     /// decays slower than [`REQUIRED_DECAY_RATE`] (or grows), the mode's
-    /// candidate factors on kp/ki and on kd are tried in turn, the first
-    /// that decays fast enough (else the best) is applied, and the arm is
-    /// settled again with them.
+    /// candidate factors on kp/ki and on kd are tried in turn, first on both
+    /// joints alike, then on the elbow's and then on the forearm's gains
+    /// alone; the first that decays fast enough (else the best) is applied,
+    /// and the arm is settled again with them. Each candidate costs one
+    /// analysis (≈ 3 ms).
     pub fn initialized(
         parameters: Parameters,
         inputs: Inputs,
@@ -261,26 +308,47 @@ impl Arm {
                 ControllerMode::Human => &HUMAN_FACTORS,
                 ControllerMode::Paper => &PAPER_FACTORS,
             };
-            for &(p, d) in factors {
-                arm.feedback_scale = FeedbackScale {
-                    proportional: p,
-                    derivative: d,
-                    ..best
-                };
-                arm.settle();
-                let growth = analyse(&arm).growth_rate;
-                if growth < best.growth_rate || best.growth_rate.is_nan() {
-                    best = FeedbackScale {
-                        proportional: p,
-                        derivative: d,
-                        growth_rate: growth,
-                        given_growth_rate: given,
+            let factor = |&(proportional, derivative): &(f64, f64)| GainFactors {
+                proportional,
+                derivative,
+            };
+            // Tries the factors in turn; keeps the best, stops at the first
+            // that decays fast enough.
+            let mut search = |candidates: &mut dyn Iterator<Item = (GainFactors, GainFactors)>,
+                              best: &mut FeedbackScale| {
+                for (elbow, forearm) in candidates {
+                    if best.growth_rate < -REQUIRED_DECAY_RATE {
+                        return;
+                    }
+                    arm.feedback_scale = FeedbackScale {
+                        elbow,
+                        forearm,
+                        ..*best
                     };
+                    arm.settle();
+                    let growth = analyse(&arm).growth_rate;
+                    if growth < best.growth_rate || best.growth_rate.is_nan() {
+                        *best = FeedbackScale {
+                            elbow,
+                            forearm,
+                            growth_rate: growth,
+                            given_growth_rate: given,
+                        };
+                    }
                 }
-                if best.growth_rate < -REQUIRED_DECAY_RATE {
-                    break;
-                }
-            }
+            };
+            // The same factors on both joints first; then, from the best of
+            // those, each joint's alone (a loop may be limited by one joint:
+            // the elbow under a load far from hanging, the pronation behind
+            // a long delay).
+            search(
+                &mut factors.iter().map(|f| (factor(f), factor(f))),
+                &mut best,
+            );
+            let forearm = best.forearm;
+            search(&mut factors.iter().map(|f| (factor(f), forearm)), &mut best);
+            let elbow = best.elbow;
+            search(&mut factors.iter().map(|f| (elbow, factor(f))), &mut best);
         }
         let mut arm = Arm::new(parameters, inputs, start_time)?;
         arm.feedback_scale = best;
@@ -472,13 +540,8 @@ impl Arm {
     /// with co-contraction by `human.reflex_cocontraction_gain`.
     fn feedback_gains(&self) -> (crate::model::PidGains, crate::model::PidGains) {
         let scale = &self.feedback_scale;
-        let apply = |g: crate::model::PidGains| crate::model::PidGains {
-            kp: g.kp * scale.proportional,
-            ki: g.ki * scale.proportional,
-            kd: g.kd * scale.derivative,
-        };
         let (elbow, forearm) = self.given_feedback_gains();
-        (apply(elbow), apply(forearm))
+        (scale.elbow.apply(elbow), scale.forearm.apply(forearm))
     }
 
     /// The feedback gains before [`FeedbackScale`]: the mode's
