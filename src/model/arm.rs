@@ -574,11 +574,24 @@ impl Arm {
     /// factors are derived once. Snapshots do not carry replaced joints (the
     /// parameters define the joints of a restored arm).
     pub fn set_joints(&mut self, elbow_joint: PassiveJoint, forearm_joint: PassiveJoint) {
+        self.mark_restart();
         self.physics.elbow_joint = elbow_joint;
         self.physics.forearm_joint = forearm_joint;
+        self.invalidate_outputs();
+    }
+
+    /// The trajectory restarts at the current time (before a change of the
+    /// inputs, state or joints): the anchor moves here, and the command
+    /// sent until now is recorded as the left side of the jump the change
+    /// may cause, so that the delay line keeps the jump a jump (its
+    /// interpolation never mixes the two sides).
+    fn mark_restart(&mut self) {
+        if self.parameters.neural_delay > 0.0 {
+            let (_, before) = self.evaluate(self.time, &self.state, &self.delay_line, None);
+            self.delay_line.record_before_change(self.time, before);
+        }
         self.anchor_state = self.state;
         self.anchor_time = self.time;
-        self.invalidate_outputs();
     }
 
     pub fn inputs(&self) -> &Inputs {
@@ -590,14 +603,8 @@ impl Arm {
     pub fn set_inputs(&mut self, inputs: Inputs) -> Result<(), SetupError> {
         inputs.validate()?;
         if inputs != self.inputs {
-            // New inputs act from now on: the trajectory restarts here, and
-            // the command sent until now is recorded as the jump's left side.
-            if self.parameters.neural_delay > 0.0 {
-                let (_, before) = self.evaluate(self.time, &self.state, &self.delay_line, None);
-                self.delay_line.record_before_change(self.time, before);
-            }
-            self.anchor_state = self.state;
-            self.anchor_time = self.time;
+            // New inputs act from now on: the trajectory restarts here.
+            self.mark_restart();
             self.inputs = inputs;
             self.invalidate_outputs();
         }
@@ -615,9 +622,9 @@ impl Arm {
         if !state.is_finite() {
             return Err(SetupError::NonFiniteState);
         }
+        self.mark_restart();
         self.state = state;
         self.anchor_state = state;
-        self.anchor_time = self.time;
         self.invalidate_outputs();
         Ok(())
     }
@@ -652,18 +659,34 @@ impl Arm {
         }
         let end = self.time + h;
         let step = self.parameters.solver_step_size;
+        let delay = self.parameters.neural_delay;
         let (mut anchor_time, mut anchor_state) = (self.anchor_time, self.anchor_state);
         let first_anchor = anchor_time;
-        // Records no step from the anchor on can ask for are dropped.
+        // Records no step from the anchor on can ask for are dropped (the
+        // interpolation reaches up to two records back).
         self.delay_line
-            .forget_before(anchor_time, self.parameters.neural_delay + step);
+            .forget_before(anchor_time, delay + 3.0 * step);
         // Steps from the anchor to the end: those of h, plus the anchor's lag
         // and the partial ones at both ends.
         let step_budget = ((end - anchor_time) / step).ceil() + 3.0;
         let mut steps_taken = 0.0;
         let state = loop {
-            let (next, on_grid) = next_step_end(self.start_time, step, anchor_time, end);
-            steps_taken += 1.0;
+            let (mut next, mut on_grid) = next_step_end(self.start_time, step, anchor_time, end);
+            // A jump of the command (a change of the inputs) arrives one
+            // delay after it was sent: a step ends there (an anchor), so that
+            // no step straddles it (an O(h) error: first order). Hosts that
+            // change the inputs on the grid never need this.
+            let jump = (delay > 0.0)
+                .then(|| {
+                    self.delay_line
+                        .jump_between(anchor_time - delay, next - delay)
+                })
+                .flatten();
+            if let Some(sent) = jump {
+                (next, on_grid) = (sent + delay, true);
+            } else {
+                steps_taken += 1.0;
+            }
             if next <= anchor_time || steps_taken > step_budget {
                 // Times so large that the grid is below double precision.
                 self.delay_line.truncate_after(first_anchor);
@@ -702,12 +725,17 @@ impl Arm {
         let h = dt / substeps as f64;
         let live = self.parameters.live_parts();
         let line = &self.delay_line;
-        let rates = |t: f64, s: &State| self.evaluate(t, s, line, None).0;
-        let mut state = rk4_step_from(&rates, time, state, &first_rate, h, live);
+        // The stages after a (sub-)step's start see a jump of the delayed
+        // command that arrives at the step's end from its left: the step
+        // integrates the smooth stretch before it, the next one the stretch
+        // after (the jumps arrive at step boundaries: see `advance`).
+        let stage_rates =
+            |t: f64, s: &State| self.evaluate_seen_from(t, s, line, Side::Left, None).0;
+        let mut state = rk4_step_from(&stage_rates, time, state, &first_rate, h, live);
         for k in 1..substeps {
             let t = time + k as f64 * h;
-            let rate = rates(t, &state);
-            state = rk4_step_from(&rates, t, &state, &rate, h, live);
+            let rate = self.evaluate(t, &state, line, None).0;
+            state = rk4_step_from(&stage_rates, t, &state, &rate, h, live);
         }
         state
     }
@@ -920,10 +948,26 @@ impl Arm {
         line: &DelayLine,
         report: Option<&mut Outputs>,
     ) -> (State, Command) {
+        self.evaluate_seen_from(time, state, line, Side::Right, report)
+    }
+
+    /// [`Arm::evaluate`], with the delayed command at a jump taken from
+    /// `side`: the right for a step's start, the left for its later stages.
+    fn evaluate_seen_from(
+        &self,
+        time: f64,
+        state: &State,
+        line: &DelayLine,
+        side: Side,
+        report: Option<&mut Outputs>,
+    ) -> (State, Command) {
         let p = &self.parameters;
         let mut rate = State::zero();
         let delay = p.neural_delay;
-        let delayed = (delay > 0.0).then(|| line.at(time, delay));
+        let delayed = (delay > 0.0).then(|| match side {
+            Side::Right => line.at(time, delay),
+            Side::Left => line.at_from_left(time, delay),
+        });
 
         // Controller: the paper's PID on (target − angle), or human mode's
         // voluntary command plus PID feedback on (model angle one delay
@@ -1074,6 +1118,13 @@ impl Arm {
     pub fn rates(&self, time: f64, state: &State, report: Option<&mut Outputs>) -> State {
         self.evaluate(time, state, &self.delay_line, report).0
     }
+}
+
+/// Which side of a jump of the delayed command a rate evaluation sees.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Side {
+    Left,
+    Right,
 }
 
 /// Room for the records of one delay and of the steps of a 50 ms

@@ -8,8 +8,13 @@
 //! nothing of a new command reaches the muscle.
 //!
 //! The line keeps the controller's record ([`Command`]) at the integrator's
-//! grid points and interpolates linearly between them. The record of a step
-//! is taken at its start, so a delay shorter than the step holds the last
+//! grid points and interpolates between them with a monotone cubic (third
+//! order, exact on flat stretches: see [`DelayLine::at`]). Where the
+//! trajectory restarts (the inputs change), the line holds both sides of the
+//! jump; an RK4 step's later stages see a jump arriving at its end from the
+//! left ([`DelayLine::at_from_left`]), and the arm ends a step where one
+//! arrives, so no step integrates across a jump. The record of a step is
+//! taken at its start, so a delay shorter than the step holds the last
 //! record (it acts as one step).
 
 use std::collections::VecDeque;
@@ -65,18 +70,21 @@ impl Command {
             .chain(&self.model_velocities)
             .all(|v| v.is_finite())
     }
+}
 
-    /// `self + s·(other − self)`.
-    fn lerp(&self, other: &Command, s: f64) -> Command {
-        let mix = |a: f64, b: f64| a + s * (b - a);
-        Command {
-            excitation: std::array::from_fn(|m| mix(self.excitation[m], other.excitation[m])),
-            model_angles: std::array::from_fn(|k| mix(self.model_angles[k], other.model_angles[k])),
-            model_velocities: std::array::from_fn(|k| {
-                mix(self.model_velocities[k], other.model_velocities[k])
-            }),
-        }
+/// The slope at a record between intervals of widths `left_width` and
+/// `right_width` with secants `left` and `right`: their weighted harmonic
+/// mean (Fritsch & Butland 1984), zero at an extremum or a flat side, so
+/// the interpolation stays monotone.
+fn harmonic_slope(left_width: f64, left: f64, right_width: f64, right: f64) -> f64 {
+    if left * right <= 0.0 {
+        return 0.0;
     }
+    let (w1, w2) = (
+        2.0 * right_width + left_width,
+        right_width + 2.0 * left_width,
+    );
+    (w1 + w2) / (w1 / left + w2 / right)
 }
 
 /// One recorded command.
@@ -90,7 +98,7 @@ struct Record {
 }
 
 /// The commands of the last `delay` seconds (and a little more), by time.
-/// Between records the command is interpolated linearly; where the inputs
+/// Between records the command is interpolated (monotone cubic); where the inputs
 /// change, the line holds both sides of the jump at the same time, so a
 /// step of the specified angle arrives as a step, not a ramp.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -175,8 +183,11 @@ impl DelayLine {
         }
     }
 
-    /// The command sent `delay` seconds before `time`: linear between
-    /// records, the first record before them and the last after them.
+    /// The command sent `delay` seconds before `time`, seen from the right
+    /// (at a jump: the value after it): what a step starting at `time`
+    /// uses. Between records the smooth interpolation of
+    /// [`DelayLine::interpolate`]; before the first record the first, after
+    /// the last the last.
     pub fn at(&self, time: f64, delay: f64) -> Command {
         let query = time - delay;
         // A query within rounding of a record's time is at it: so which side
@@ -185,15 +196,82 @@ impl DelayLine {
         let after = self
             .records
             .partition_point(|r| r.time <= query + TIME_ROUNDING);
+        self.interpolate(after, query)
+    }
+
+    /// The command sent `delay` seconds before `time`, seen from the left
+    /// (at a jump: the value before it): what the later stages of a step
+    /// ending at `time` use, so that a jump arriving at a step's end is not
+    /// felt inside the step (that would be an O(h) error per jump: first
+    /// order).
+    pub fn at_from_left(&self, time: f64, delay: f64) -> Command {
+        let query = time - delay;
+        let after = self
+            .records
+            .partition_point(|r| r.time < query - TIME_ROUNDING);
+        self.interpolate(after, query)
+    }
+
+    /// The command at `query` in the interval ending at record `after` (the
+    /// first record at or past it): the monotone piecewise-cubic Hermite
+    /// interpolation of Fritsch & Carlson (SIAM J. Numer. Anal. 17, 1980;
+    /// the slopes as the weighted harmonic mean of the neighbouring secants,
+    /// Fritsch & Butland, SIAM J. Sci. Stat. Comput. 5, 1984), each value on
+    /// its own, from one side of a jump only. Its error is O(h³) where the
+    /// command is smooth (linear interpolation's O(h²) at the RK4 stages'
+    /// midpoints would cost the integration its order); it never leaves the
+    /// range of the two records (excitations stay in [0, 1]) and is flat
+    /// between records of equal value, so a recorded step arrives exactly
+    /// one delay later, with nothing of it before.
+    fn interpolate(&self, after: usize, query: f64) -> Command {
+        let records = &self.records;
         if after == 0 {
-            return self.records[0].command;
+            return records[0].command;
         }
-        if after == self.records.len() {
-            return self.records[after - 1].command;
+        if after == records.len() {
+            return records[after - 1].command;
         }
-        let (r0, r1) = (&self.records[after - 1], &self.records[after]);
-        let share = ((query - r0.time) / (r1.time - r0.time)).clamp(0.0, 1.0);
-        r0.command.lerp(&r1.command, share)
+        let (r0, r1) = (&records[after - 1], &records[after]);
+        // Neighbours of the same smooth stretch (no jump in between).
+        let before = (after >= 2 && records[after - 2].time < r0.time).then(|| &records[after - 2]);
+        let beyond = records.get(after + 1).filter(|r| r.time > r1.time);
+        let width = r1.time - r0.time;
+        let x = ((query - r0.time) / width).clamp(0.0, 1.0);
+        // Hermite basis: the share of the rise, and the slopes' terms.
+        let rise = x * x * (3.0 - 2.0 * x);
+        let start_slope_term = width * x * (1.0 - x) * (1.0 - x);
+        let end_slope_term = width * x * x * (x - 1.0);
+        let (v0, v1) = (r0.command.to_array(), r1.command.to_array());
+        let vb = before.map(|r| (r0.time - r.time, r.command.to_array()));
+        let va = beyond.map(|r| (r.time - r1.time, r.command.to_array()));
+        let mut values = [0.0; COMMAND_SIZE];
+        for k in 0..COMMAND_SIZE {
+            let secant = (v1[k] - v0[k]) / width;
+            let start_slope = vb.as_ref().map_or(secant, |(w, vb)| {
+                harmonic_slope(*w, (v0[k] - vb[k]) / w, width, secant)
+            });
+            let end_slope = va.as_ref().map_or(secant, |(w, va)| {
+                harmonic_slope(width, secant, *w, (va[k] - v1[k]) / w)
+            });
+            values[k] = v0[k]
+                + (v1[k] - v0[k]) * rise
+                + start_slope * start_slope_term
+                + end_slope * end_slope_term;
+        }
+        Command::from_array(&values)
+    }
+
+    /// The first jump (a change of the inputs) recorded strictly between
+    /// `from` and `to`: its time, if any.
+    pub fn jump_between(&self, from: f64, to: f64) -> Option<f64> {
+        let start = self
+            .records
+            .partition_point(|r| r.time <= from + TIME_ROUNDING);
+        self.records
+            .range(start..)
+            .take_while(|r| r.time < to - TIME_ROUNDING)
+            .find(|r| r.before_change)
+            .map(|r| r.time)
     }
 
     /// The most recent record: (time, command).
