@@ -17,7 +17,7 @@ use super::inputs::Inputs;
 use super::integrator::{next_step_end, rk4_step_from};
 use super::joint::PassiveJoint;
 use super::muscle::{muscles, MuscleProperties, PathGeometry, MUSCLE_COUNT};
-use super::musculoskeletal::{response, ExternalLoads, JointMotion};
+use super::musculoskeletal::{response, response_with, ExternalLoads, JointMotion, MuscleStates};
 use super::outputs::Outputs;
 use super::parameters::{ControllerMode, Parameters};
 use super::segments::SegmentInertia;
@@ -829,6 +829,9 @@ impl Arm {
         let motion = model.joint_motion();
         let (elbow_target, forearm_target) = self.clamped_targets();
         let knee = self.knee();
+        // The model's muscles at its pose and speed, for both its response
+        // and its allocation.
+        let muscles = MuscleStates::new(&self.physics, p.muscle_strength_scale, &motion);
         let servo = |accelerations: (f64, f64)| -> Allocation {
             let input = |target, estimate, angle, velocity, acceleration| ServoInput {
                 target,
@@ -859,10 +862,9 @@ impl Arm {
                 ),
                 p.human_prediction_time,
             );
-            Allocation::new(
+            Allocation::with_muscles(
                 &self.physics,
                 p.shoulder_flexion,
-                p.muscle_strength_scale,
                 self.inputs.cocontraction,
                 &DesiredMotion {
                     angle: motion.elbow_angle,
@@ -874,15 +876,16 @@ impl Arm {
                     velocity: motion.forearm_velocity,
                     acceleration: forearm,
                 },
+                &muscles,
             )
         };
         let known_loads = ExternalLoads::default();
         let model_response = |active: &[f64; MUSCLE_COUNT]| {
-            response(
+            response_with(
                 &self.physics,
-                p.muscle_strength_scale,
                 p.shoulder_flexion,
                 &motion,
+                &muscles,
                 active,
                 &known_loads,
             )

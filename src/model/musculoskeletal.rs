@@ -4,7 +4,7 @@
 
 use super::arm::Physics;
 use super::dynamics::{accelerations, external_moments};
-use super::muscle::{muscle_force, Pose, MUSCLE_COUNT};
+use super::muscle::{muscle_force, tension_parts, PathPoint, Pose, TensionParts, MUSCLE_COUNT};
 
 /// Angles (rad) and velocities (rad/s) of both joints.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -51,6 +51,73 @@ pub struct Response {
     pub forearm_muscle_moment: f64,
 }
 
+/// Each muscle's path at one motion's pose and its tension parts at that
+/// motion's speed: what the internal model's response and its allocation
+/// both need, evaluated once per motion (the path polynomials and the
+/// force curves are most of a rate evaluation's cost).
+#[derive(Debug, Clone, Copy)]
+pub struct MuscleStates {
+    pub paths: [PathPoint; MUSCLE_COUNT],
+    pub tension: [TensionParts; MUSCLE_COUNT],
+}
+
+impl MuscleStates {
+    /// The muscles of `physics` (strength scaled by `strength_scale`) in `motion`.
+    pub fn new(physics: &Physics, strength_scale: f64, motion: &JointMotion) -> Self {
+        let paths = physics
+            .paths()
+            .at_pose(&Pose::new(motion.elbow_angle, motion.forearm_angle));
+        let tension = std::array::from_fn(|m| {
+            let path = &paths[m];
+            let (_, _, parts) = tension_parts(
+                &physics.muscles()[m],
+                path.length,
+                lengthening_velocity(path, motion),
+                strength_scale,
+            );
+            parts
+        });
+        MuscleStates { paths, tension }
+    }
+}
+
+/// A path's lengthening velocity (m/s) in `motion`.
+fn lengthening_velocity(path: &PathPoint, motion: &JointMotion) -> f64 {
+    -(path.elbow_moment_arm * motion.elbow_velocity
+        + path.forearm_moment_arm * motion.forearm_velocity)
+}
+
+/// [`response`] with the muscles' paths and tension parts in `motion`
+/// already evaluated (`muscles`, of [`MuscleStates::new`] for the same
+/// physics, strength and motion): the same result.
+pub fn response_with(
+    physics: &Physics,
+    shoulder_flexion: f64,
+    motion: &JointMotion,
+    muscles: &MuscleStates,
+    active: &[f64; MUSCLE_COUNT],
+    loads: &ExternalLoads,
+) -> Response {
+    let mut force = [0.0; MUSCLE_COUNT];
+    let (mut elbow_muscle_moment, mut forearm_muscle_moment) = (0.0, 0.0);
+    for m in 0..MUSCLE_COUNT {
+        let (path, parts) = (&muscles.paths[m], &muscles.tension[m]);
+        // As muscle_force: a·(active part at full activation) + passive.
+        let tension = active[m] * parts.active_at_full_activation + parts.passive;
+        force[m] = tension;
+        elbow_muscle_moment += tension * path.elbow_moment_arm;
+        forearm_muscle_moment += tension * path.forearm_moment_arm;
+    }
+    motion_under(
+        physics,
+        shoulder_flexion,
+        motion,
+        force,
+        (elbow_muscle_moment, forearm_muscle_moment),
+        loads,
+    )
+}
+
 /// The response of an arm (`physics`, its muscles' strength scaled by
 /// `strength_scale`, the upper arm at `shoulder_flexion`) in `motion` with
 /// the muscles' active states `active` (0–1) under `loads`.
@@ -69,13 +136,11 @@ pub fn response(
         .paths()
         .at_pose(&Pose::new(motion.elbow_angle, motion.forearm_angle));
     for (m, (muscle, path)) in physics.muscles().iter().zip(&paths).enumerate() {
-        let lengthening_velocity = -(path.elbow_moment_arm * motion.elbow_velocity
-            + path.forearm_moment_arm * motion.forearm_velocity);
         let tension = muscle_force(
             muscle,
             active[m],
             path.length,
-            lengthening_velocity,
+            lengthening_velocity(path, motion),
             strength_scale,
         )
         .tension;
@@ -84,6 +149,27 @@ pub fn response(
         forearm_muscle_moment += tension * path.forearm_moment_arm;
     }
 
+    motion_under(
+        physics,
+        shoulder_flexion,
+        motion,
+        force,
+        (elbow_muscle_moment, forearm_muscle_moment),
+        loads,
+    )
+}
+
+/// The response in `motion` with the muscles' tensions `force` (N) and
+/// their net moments (elbow, forearm; N·m): the passive joints, gravity,
+/// vehicle motion and hand loads added, then the accelerations.
+fn motion_under(
+    physics: &Physics,
+    shoulder_flexion: f64,
+    motion: &JointMotion,
+    force: [f64; MUSCLE_COUNT],
+    (elbow_muscle_moment, forearm_muscle_moment): (f64, f64),
+    loads: &ExternalLoads,
+) -> Response {
     // Passive joints, gravity, vehicle motion and hand loads; then motion.
     let (elbow_external, forearm_external) = external_moments(
         &physics.segments,

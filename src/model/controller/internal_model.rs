@@ -7,7 +7,8 @@
 use super::muscle_roles::MUSCLE_ROLES;
 use crate::model::arm::Physics;
 use crate::model::dynamics::external_moments;
-use crate::model::muscle::{tension_parts, MuscleId, Pose, MUSCLE_COUNT};
+use crate::model::muscle::{MuscleId, MUSCLE_COUNT};
+use crate::model::musculoskeletal::{JointMotion, MuscleStates};
 
 /// Resting tone (1): the level each antagonist group keeps where the needed
 /// moment hands over between them. A model assumption, small beside the
@@ -67,6 +68,35 @@ impl Allocation {
         elbow: &DesiredMotion,
         forearm: &DesiredMotion,
     ) -> Self {
+        let motion = JointMotion {
+            elbow_angle: elbow.angle,
+            elbow_velocity: elbow.velocity,
+            forearm_angle: forearm.angle,
+            forearm_velocity: forearm.velocity,
+        };
+        let muscles = MuscleStates::new(physics, strength_scale, &motion);
+        Allocation::with_muscles(
+            physics,
+            shoulder_flexion,
+            cocontraction,
+            elbow,
+            forearm,
+            &muscles,
+        )
+    }
+
+    /// [`Allocation::new`] with the muscles at the desired pose and speed
+    /// already evaluated (`muscles`, of [`MuscleStates::new`] at the
+    /// desired angles and velocities): the same allocation, for a caller
+    /// that needs them itself (human mode's internal model).
+    pub fn with_muscles(
+        physics: &Physics,
+        shoulder_flexion: f64,
+        cocontraction: f64,
+        elbow: &DesiredMotion,
+        forearm: &DesiredMotion,
+        muscles: &MuscleStates,
+    ) -> Self {
         let segments = &physics.segments;
         let (elbow_inertia, _) = segments.elbow_inertia(forearm.angle);
         let (gravity, _) = external_moments(
@@ -87,14 +117,8 @@ impl Allocation {
         // Moments of each muscle's active force at full activation and of its
         // passive force, at the desired pose and speed.
         let mut active_moments = [(0.0, 0.0); MUSCLE_COUNT];
-        let paths = physics
-            .paths()
-            .at_pose(&Pose::new(elbow.angle, forearm.angle));
         let mut passive_moments = [(0.0, 0.0); MUSCLE_COUNT];
-        for (m, (muscle, path)) in physics.muscles().iter().zip(&paths).enumerate() {
-            let velocity = -(path.elbow_moment_arm * elbow.velocity
-                + path.forearm_moment_arm * forearm.velocity);
-            let (_, _, tension) = tension_parts(muscle, path.length, velocity, strength_scale);
+        for (m, (path, tension)) in muscles.paths.iter().zip(&muscles.tension).enumerate() {
             let (active, passive) = (tension.active_at_full_activation, tension.passive);
             active_moments[m] = (
                 active * path.elbow_moment_arm,
