@@ -175,10 +175,11 @@ pub struct Arm {
     state: State,
     start_time: f64,
     time: f64,
-    /// The state at `anchor_time`, the last grid point (or input change) at
-    /// or before `time`; `state` is one RK4 step from it. Steps always start
-    /// from the anchor, so a host's communication points between grid
-    /// points do not change the trajectory.
+    /// The state at `anchor_time`, the last grid point (or input change, or
+    /// such a change's arrival one delay later) at or before `time`;
+    /// `state` is one RK4 step from it. Steps always start from the anchor,
+    /// so a host's communication points between grid points do not change
+    /// the trajectory.
     anchor_state: State,
     anchor_time: f64,
     /// The controller's commands of the last neural delay, recorded at the
