@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 use super::logger::Logger;
 use super::state_machine::{self as sm, MachineState};
 use super::types::{fmi2Status, fmi2StatusKind};
+use crate::model::arm::required_decay_rate;
 use crate::model::{Arm, Inputs, Parameters, StepError};
 
 /// The longest communication step accepted (s): longer ones are a host's
@@ -249,6 +250,30 @@ impl Instance {
             ))
         } else if let Some(message) = Self::saturation_message(arm) {
             Some((fmi2Status::fmi2Warning, message))
+        } else if scale.growth_rate > -required_decay_rate(p.controller_mode) {
+            Some((
+                fmi2Status::fmi2Warning,
+                format!(
+                    "fmi2ExitInitializationMode: with the feedback gains {names}{} the \
+                     linearised closed loop at the start posture decays only at {:.3} 1/s \
+                     ({configuration}; wanted: {} 1/s): a perturbation \
+                     takes about {:.1} s to fall to 1/20, so the hold may look like a slow \
+                     oscillation. Lower the neural delay or change the gains{}.",
+                    if scale.is_given() {
+                        String::new()
+                    } else {
+                        format!(" ({}, controller.adapt_gains)", scale.describe())
+                    },
+                    -scale.growth_rate,
+                    required_decay_rate(p.controller_mode),
+                    3.0 / -scale.growth_rate,
+                    if p.controller_adapt_gains {
+                        ""
+                    } else {
+                        ", or set controller.adapt_gains = true"
+                    }
+                ),
+            ))
         } else if !scale.is_given() {
             Some((
                 fmi2Status::fmi2OK,

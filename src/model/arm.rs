@@ -25,14 +25,23 @@ use super::stability::analyse;
 use super::state::State;
 
 /// The slowest decay (1/s) of the linearised closed loop at the start
-/// posture for which the given feedback gains are kept.
-pub const REQUIRED_DECAY_RATE: f64 = 1.0;
+/// posture for which the given feedback gains are kept, per mode: in human
+/// mode 1 1/s, so that a perturbed hold has settled to the stability grid's
+/// 0.005 rad within its 1.5 s; the paper's gains were tuned on the paper's
+/// experiments (no delay) and are kept down to 0.3 1/s, a higher demand
+/// would change them where the paper's figures were met.
+pub fn required_decay_rate(mode: ControllerMode) -> f64 {
+    match mode {
+        ControllerMode::Human => 1.0,
+        ControllerMode::Paper => 0.3,
+    }
+}
 /// Candidate factors (proportional and integral, derivative) on the
 /// feedback gains that `controller.adapt_gains` tries, per mode: human
 /// mode's gains are near right and are tuned either way; the paper's gains
 /// were set for instantaneous muscles and only come down.
 /// Tried in this order (the ones the posture grid needs most often first);
-/// the first that decays at [`REQUIRED_DECAY_RATE`] is taken, else the best.
+/// the first that decays at [`required_decay_rate`] is taken, else the best.
 const HUMAN_FACTORS: [(f64, f64); 16] = [
     (2.0, 1.0),
     (0.5, 0.5),
@@ -277,7 +286,7 @@ impl Arm {
     /// [`Arm::new`], then the stability analysis of the closed loop holding
     /// the start posture ([`crate::model::stability`]): with
     /// `controller.adapt_gains`, when the loop with the given feedback gains
-    /// decays slower than [`REQUIRED_DECAY_RATE`] (or grows), the mode's
+    /// decays slower than [`required_decay_rate`] (or grows), the mode's
     /// candidate factors on kp/ki and on kd are tried in turn, first on both
     /// joints alike, then on the elbow's and then on the forearm's gains
     /// alone; the first that decays fast enough (else the best) is applied,
@@ -303,7 +312,8 @@ impl Arm {
             given_growth_rate: given,
             ..FeedbackScale::GIVEN
         };
-        let decays_enough = given < -REQUIRED_DECAY_RATE;
+        let required = required_decay_rate(parameters.controller_mode);
+        let decays_enough = given < -required;
         if arm.parameters.controller_adapt_gains && !decays_enough {
             let factors: &[(f64, f64)] = match arm.parameters.controller_mode {
                 ControllerMode::Human => &HUMAN_FACTORS,
@@ -318,7 +328,7 @@ impl Arm {
             let mut search = |candidates: &mut dyn Iterator<Item = (GainFactors, GainFactors)>,
                               best: &mut FeedbackScale| {
                 for (elbow, forearm) in candidates {
-                    if best.growth_rate < -REQUIRED_DECAY_RATE {
+                    if best.growth_rate < -required {
                         return;
                     }
                     arm.feedback_scale = FeedbackScale {
