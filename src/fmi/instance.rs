@@ -250,7 +250,7 @@ impl Instance {
             ))
         } else if let Some(message) = Self::saturation_message(arm) {
             Some((fmi2Status::fmi2Warning, message))
-        } else if scale.growth_rate > -required_decay_rate(p.controller_mode) {
+        } else if scale.growth_rate > -required_decay_rate(p) {
             Some((
                 fmi2Status::fmi2Warning,
                 format!(
@@ -265,7 +265,7 @@ impl Instance {
                         format!(" ({}, controller.adapt_gains)", scale.describe())
                     },
                     -scale.growth_rate,
-                    required_decay_rate(p.controller_mode),
+                    required_decay_rate(p),
                     3.0 / -scale.growth_rate,
                     if p.controller_adapt_gains {
                         ""

@@ -25,17 +25,23 @@ use super::stability::analyse;
 use super::state::State;
 
 /// The slowest decay (1/s) of the linearised closed loop at the start
-/// posture for which the given feedback gains are kept, per mode: in human
-/// mode 1 1/s, so that a perturbed hold has settled to the stability grid's
-/// 0.005 rad within its 1.5 s; the paper's gains were tuned on the paper's
-/// experiments (no delay) and are kept down to 0.3 1/s, a higher demand
-/// would change them where the paper's figures were met.
-pub fn required_decay_rate(mode: ControllerMode) -> f64 {
-    match mode {
-        ControllerMode::Human => 1.0,
-        ControllerMode::Paper => 0.3,
+/// posture for which the given feedback gains are kept: 1 1/s, so that a
+/// perturbed hold has settled to the stability grid's 0.005 rad within its
+/// 1.5 s; except in paper mode without physiology (no neural delay, no
+/// activation dynamics: the paper's own configuration), whose gains were
+/// tuned on the paper's experiments and are kept down to 0.3 1/s, as a
+/// higher demand would change them where the paper's figures were met.
+pub fn required_decay_rate(parameters: &Parameters) -> f64 {
+    let paper_as_tuned = parameters.controller_mode == ControllerMode::Paper
+        && parameters.neural_delay == 0.0
+        && !parameters.activation_dynamics_enabled;
+    if paper_as_tuned {
+        0.3
+    } else {
+        1.0
     }
 }
+
 /// Candidate factors (proportional and integral, derivative) on the
 /// feedback gains that `controller.adapt_gains` tries, per mode: human
 /// mode's gains are near right and are tuned either way; the paper's gains
@@ -312,7 +318,7 @@ impl Arm {
             given_growth_rate: given,
             ..FeedbackScale::GIVEN
         };
-        let required = required_decay_rate(parameters.controller_mode);
+        let required = required_decay_rate(&parameters);
         let decays_enough = given < -required;
         if arm.parameters.controller_adapt_gains && !decays_enough {
             let factors: &[(f64, f64)] = match arm.parameters.controller_mode {
