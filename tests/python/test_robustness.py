@@ -19,6 +19,10 @@ from fmpy.logging import addLoggerProxy
 LABELS = ["ok", "warning", "discard", "error", "fatal", "pending"]
 
 
+# Every logger handed to fmpy's native proxy (see Recorder).
+_PROXIED_LOGGERS = []
+
+
 class Recorder:
     """A logger that keeps every (status label, formatted message)."""
 
@@ -28,8 +32,13 @@ class Recorder:
         self.callbacks.logger = fmi2CallbackLoggerTYPE(self._log)
         self.callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(ctypes.CDLL(None).calloc)
         self.callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(ctypes.CDLL(None).free)
-        # fmpy's native proxy formats the variadic message for Python.
+        # fmpy's native proxy formats the variadic message for Python. It
+        # keeps one Python logger for the whole process (the last one added),
+        # which fmpy's default callbacks also go through: keep every
+        # recorder's callback alive, so that an instance logging after this
+        # recorder's test (with fmpy's defaults) does not call a freed one.
         addLoggerProxy(ctypes.byref(self.callbacks))
+        _PROXIED_LOGGERS.append(self.callbacks)  # holds the Python thunk (its _objects)
 
     def _log(self, env, name, status, category, message):
         self.entries.append((LABELS[status], message.decode("utf-8", "replace")))

@@ -3,9 +3,9 @@ FMU through the scenario files of scenarios/ and the metrics and targets of
 validation.analysis (the same code and the same numbers as the report), for
 the default configuration (human mode) in sample (the conditions it was
 tuned on) and out of sample (validation), and for the paper's literal
-controller reproducing the paper. The targets the model misses today are
-strict xfails with their measured figures (KNOWN_MISSES and the marked
-tests), so that a fix shows at once as XPASS."""
+controller reproducing the paper. The one target the model misses today
+(the paper's literal controller) is a strict xfail with its measured
+figures, so that a fix shows at once as XPASS."""
 
 import sys
 from pathlib import Path
@@ -25,27 +25,12 @@ MODES = list(runner.load_modes())
 DEFAULT = "human"  # the FMU's default configuration (modes.toml: no start values set)
 
 
-# Issue-10 targets the model misses today, each with the figure measured on
-# this commit. They are strict xfails so that a fix shows at once (the test
-# then fails as XPASS and the entry must go); the issue stays open while any
-# entry is here. All are out of sample except the paper-literal run.
-KNOWN_MISSES = {}
-
-
 def conditions(name, sample=None, mode=DEFAULT):
     """pytest params of a scenario's conditions (variants), named by their
-    sample in the mode; a known miss of the default mode is a strict xfail."""
+    sample in the mode."""
     s = SCENARIOS[name]
-    params = []
-    for v in s.variants:
-        if sample is not None and s.sample_of(v, mode) != sample:
-            continue
-        miss = KNOWN_MISSES.get((name, v["name"])) if mode == DEFAULT else None
-        marks = [pytest.mark.xfail(strict=True, reason=f"known miss (issue 10 open): {miss}")
-                 ] if miss else []
-        params.append(pytest.param(v["name"], id=f"{s.sample_of(v, mode)}: {v['name']}",
-                                   marks=marks))
-    return params
+    return [pytest.param(v["name"], id=f"{s.sample_of(v, mode)}: {v['name']}")
+            for v in s.variants if sample is None or s.sample_of(v, mode) == sample]
 
 
 @pytest.fixture(scope="session")
@@ -218,17 +203,16 @@ def quick_grid(fmu_path):
     return stability.run_grid(fmu_path, quick=True, jobs=1)
 
 
-@pytest.mark.xfail(strict=True, reason="known miss (issue 10 open): at pronation +1 rad with a "
-                   "2 kg payload and co-contraction >= 0.25 the pronator has no reserve; "
-                   "3 postures of the quick grid are not held (the FMU warns at initialization)")
-def test_stability_grid_quick_default_holds(quick_grid):
-    """The default (human) mode holds the quick subset of the posture grid at
-    15 and 50 ms delay: peak-to-peak ≤ 0.005 rad after 1.5 s."""
+def test_stability_grid_quick_every_mode_holds(quick_grid):
+    """Every mode with physiological settings holds the quick subset of the
+    posture grid (corners, centre and the hardest region: pronation +1 rad
+    with payload and co-contraction) at 15, 25 and 50 ms delay:
+    peak-to-peak ≤ 0.005 rad after 1.5 s."""
     spec, done = quick_grid
-    mine = [c for c in done if c.mode == DEFAULT]
-    assert mine
-    bad = [f"delay {c.neural_delay:g}: {c.label()}: p-p {c.elbow_pp:.3g}/{c.forearm_pp:.3g} rad"
-           + (f" [{c.error}]" if c.error else "") for c in mine if not c.held]
+    assert {c.mode for c in done} >= {DEFAULT, "paper", "paper_additions"}
+    bad = [f"{c.mode} delay {c.neural_delay:g}: {c.label()}: p-p {c.elbow_pp:.3g}/"
+           f"{c.forearm_pp:.3g} rad" + (f" [{c.error}]" if c.error else "")
+           for c in done if not c.held]
     assert not bad, "postures not held:\n" + "\n".join(bad)
 
 
@@ -255,9 +239,10 @@ def test_braking_like_an_occupant(evaluated):
 
 # --------------------------------------------------- the paper, reproduced
 
-@pytest.mark.xfail(strict=True, reason="known miss (issue 10 open): with the gains tuned for the "
-                   "PID with its two additions, the plain PID makes the fast flexion in 0.447 s "
-                   "(< 0.5) with biceps peaking at 0.845 (not saturated)")
+@pytest.mark.xfail(strict=True, reason="known miss (issue 10 open): the plain PID makes the fast "
+                   "flexion in 0.447 s (< 0.5) with biceps peaking at 0.845 (not saturated): "
+                   "the forearm PID's pronator output against the passive supination (+0.17 "
+                   "at rest) is subtracted from the biceps by the role split")
 def test_paper_literal_reproduces_the_paper(evaluated):
     """The paper's literal controller (plain PID, no activation dynamics, no
     delay): the fast flexion and back in 0.5–0.7 s with saturated biceps and
