@@ -531,7 +531,7 @@ fn build() -> Vec<Variable> {
     );
     t.boolean(
         "controller.adapt_gains",
-        "At initialization, scale the feedback gains (kp and ki together, kd apart) when the linearised closed loop at the start posture would not decay at 0.3 1/s; false: use them as given (a warning says when they are unstable)",
+        "At initialization, scale the feedback gains (kp and ki together, kd apart; both joints alike, then each joint alone) when the linearised closed loop at the start posture would decay slower than 1 1/s (0.3 1/s in the paper's own configuration: paper mode, no delay, no activation dynamics); false: use them as given (a warning says when the loop is unstable or decays slowly)",
         |p| p.controller_adapt_gains,
         |p, v| p.controller_adapt_gains = v,
     );

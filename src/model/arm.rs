@@ -297,7 +297,7 @@ impl Arm {
     /// joints alike, then on the elbow's and then on the forearm's gains
     /// alone; the first that decays fast enough (else the best) is applied,
     /// and the arm is settled again with them. Each candidate costs one
-    /// analysis (≈ 3 ms).
+    /// settling and one analysis (a few ms).
     pub fn initialized(
         parameters: Parameters,
         inputs: Inputs,
@@ -344,7 +344,10 @@ impl Arm {
                     };
                     arm.settle();
                     let growth = analyse(&arm).growth_rate;
-                    if growth < best.growth_rate || best.growth_rate.is_nan() {
+                    // A failed analysis (not finite) never picks a candidate.
+                    if growth.is_finite()
+                        && (growth < best.growth_rate || best.growth_rate.is_nan())
+                    {
                         *best = FeedbackScale {
                             elbow,
                             forearm,
@@ -577,6 +580,8 @@ impl Arm {
         if p.controller_mode == ControllerMode::Paper {
             return (elbow, forearm);
         }
+        // The reflex gain follows the co-contraction asked (the descending
+        // command), also where the reserve leaves less of it to the muscles.
         let factor = 1.0 + p.human_reflex_cocontraction_gain * self.inputs.cocontraction;
         let scaled = |g: crate::model::PidGains| crate::model::PidGains {
             kp: g.kp * factor,

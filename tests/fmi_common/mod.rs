@@ -179,6 +179,9 @@ impl Fmu {
                 ) || self.log.has(
                     fmi2Status::fmi2Warning,
                     &["fmi2ExitInitializationMode", "no reserve"]
+                ) || self.log.has(
+                    fmi2Status::fmi2Warning,
+                    &["fmi2ExitInitializationMode", "decays only"]
                 ),
                 "a warning other than the stability analysis': {:?}",
                 self.log.entries()

@@ -95,23 +95,24 @@ def test_the_paper_mode_is_literal(fmu):
 
 def test_samples_are_declared():
     """Point 5: each scenario says which conditions are in sample (tuning) and
-    which out of sample; the fast flexion is tuned on the paper's condition
-    and, in human mode, on the two that set its servo's limits, and validated
-    on the other 25 (the issue's grid and four conditions between it)."""
+    which out of sample. The fast flexion is tuned on the paper's condition
+    in the paper modes; in human mode on all 24 conditions of the issue's
+    grid (its servo was retuned on their worst case) and validated on four
+    conditions between them that were added before it was run on them."""
     for s in SCENARIOS.values():
         for v in s.variants:
             for mode in MODES:
                 assert s.sample_of(v, mode) in runner.SAMPLES, (s.name, v, mode)
     ff = SCENARIOS["fast_flexion"]
-    tuning = [v["name"] for v in ff.variants if ff.sample_of(v, DEFAULT) == "tuning"]
-    assert sorted(tuning) == ["start 0.05, payload 0.5 kg, shoulder 0",
-                              "start 0.2, payload 0 kg, shoulder 0",
-                              "start 0.5, payload 0 kg, shoulder 0"], tuning
     assert [v["name"] for v in ff.variants if ff.sample_of(v, "paper") == "tuning"] == [
         "start 0.2, payload 0 kg, shoulder 0"]
+    validation = [ff.resolve(v).parameters["elbow.angle_start"] for v in ff.variants
+                  if ff.sample_of(v, DEFAULT) == "validation"]
+    assert sorted(validation) == [0.15, 0.25, 0.35, 0.45]
     assert len(ff.variants) == 28
-    starts = {ff.resolve(v).parameters["elbow.angle_start"] for v in ff.variants}
-    assert {0.05, 0.1, 0.2, 0.3, 0.4, 0.5} <= starts
+    for name in ("two_positions", "weight_drop", "sine_tracking", "impedance"):
+        s = SCENARIOS[name]
+        assert any(s.sample_of(v, DEFAULT) == "validation" for v in s.variants), name
 
 
 # ------------------------------------------------- point 5: moves, holds, tracks

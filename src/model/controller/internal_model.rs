@@ -120,14 +120,17 @@ impl Allocation {
             return asked;
         }
         let without = at(0.0).active(0.0, 0.0);
+        // A muscle the task alone takes beyond the reserve leaves no room
+        // (share 0); one between gets the share that brings it to the
+        // reserve (its growth with[m] − without[m] is then positive): the
+        // share is continuous in the pose and motion.
         let share = (0..MUSCLE_COUNT)
             .filter(|&m| with[m] > reserve)
             .map(|m| {
-                let growth = with[m] - without[m];
-                if growth > 0.0 {
-                    ((reserve - without[m]) / growth).clamp(0.0, 1.0)
+                if without[m] >= reserve {
+                    0.0
                 } else {
-                    1.0
+                    ((reserve - without[m]) / (with[m] - without[m])).clamp(0.0, 1.0)
                 }
             })
             .fold(1.0, f64::min);
