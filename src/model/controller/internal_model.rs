@@ -24,6 +24,10 @@ pub fn smooth_split(moment: f64, tone: f64) -> (f64, f64) {
     (0.5 * (magnitude + moment), 0.5 * (magnitude - moment))
 }
 
+/// Refinements of the co-contraction share that keeps every muscle within
+/// the reserve (each one allocation).
+const CUT_BACK_REFINEMENTS: usize = 3;
+
 /// Sweeps of the elbow-group / pronation-corrector balance.
 const BALANCE_SWEEPS: usize = 4;
 
@@ -67,8 +71,8 @@ impl Allocation {
     /// left), so that at such postures the feedback keeps its authority.
     /// The largest level that keeps every muscle within the reserve is found
     /// from the allocations without and with the asked co-contraction (each
-    /// muscle's active state is nearly linear in the level), and is never
-    /// raised above the asked one.
+    /// muscle's active state is nearly linear in the level, refined a few
+    /// times), and is never raised above the asked one.
     pub fn new(
         physics: &Physics,
         shoulder_flexion: f64,
@@ -120,21 +124,32 @@ impl Allocation {
             return asked;
         }
         let without = at(0.0).active(0.0, 0.0);
-        // A muscle the task alone takes beyond the reserve leaves no room
-        // (share 0); one between gets the share that brings it to the
-        // reserve (its growth with[m] − without[m] is then positive): the
-        // share is continuous in the pose and motion.
-        let share = (0..MUSCLE_COUNT)
-            .filter(|&m| with[m] > reserve)
-            .map(|m| {
-                if without[m] >= reserve {
-                    0.0
-                } else {
-                    ((reserve - without[m]) / (with[m] - without[m])).clamp(0.0, 1.0)
-                }
-            })
-            .fold(1.0, f64::min);
-        at(cocontraction * share)
+        // The share of the asked level that brings the most loaded muscle to
+        // the reserve, from the line through the hold without and with the
+        // current share (each muscle's active state is nearly linear in the
+        // level), refined a few times. A muscle the task alone takes beyond
+        // the reserve leaves no room (share 0); the share is continuous in
+        // the pose and motion.
+        let (mut share, mut current, mut active) = (1.0, asked, with);
+        for _ in 0..CUT_BACK_REFINEMENTS {
+            let next = (0..MUSCLE_COUNT)
+                .filter(|&m| active[m] > reserve)
+                .map(|m| {
+                    if without[m] >= reserve {
+                        0.0
+                    } else {
+                        share * ((reserve - without[m]) / (active[m] - without[m])).clamp(0.0, 1.0)
+                    }
+                })
+                .fold(share, f64::min);
+            if next == share {
+                break;
+            }
+            share = next;
+            current = at(cocontraction * share);
+            active = current.active(0.0, 0.0);
+        }
+        current
     }
 
     /// The allocation on top of the given co-contraction level, balanced
