@@ -93,11 +93,39 @@ pub fn desired_acceleration(gains: &ServoGains, input: &ServoInput, prediction_t
         (gains.positive_acceleration, gains.negative_speed)
     };
     let distance = remaining.abs();
-    let speed = (gains.position_gain * distance)
-        .min((2.0 * deceleration * distance).sqrt())
-        .min(speed_limit);
-    (gains.velocity_gain * (input.target_velocity + remaining.signum() * speed - velocity))
-        .clamp(-gains.negative_acceleration, gains.positive_acceleration)
+    let speed = smooth_min(
+        smooth_min(
+            gains.position_gain * distance,
+            (2.0 * deceleration * distance).sqrt(),
+        ),
+        speed_limit,
+    );
+    let asked =
+        gains.velocity_gain * (input.target_velocity + remaining.signum() * speed - velocity);
+    let (upper, lower) = (gains.positive_acceleration, gains.negative_acceleration);
+    if asked >= 0.0 {
+        soft_limit(asked, upper, ACCELERATION_KNEE * upper)
+    } else {
+        -soft_limit(-asked, lower, ACCELERATION_KNEE * lower)
+    }
+}
+
+/// Share of an acceleration limit over which the asked acceleration bends
+/// to it ([`soft_limit`]): no corner where the limit takes over.
+const ACCELERATION_KNEE: f64 = 0.1;
+/// Exponent of [`smooth_min`].
+const SMOOTH_MIN_EXPONENT: i32 = 8;
+
+/// A smooth minimum of two non-negative speeds, a·b/(a⁸ + b⁸)^(1/8): the
+/// smaller where they differ (within 1 % once they differ by a factor
+/// 1.8), 8 % below them where they are equal, 0 where either is.
+fn smooth_min(a: f64, b: f64) -> f64 {
+    if a <= 0.0 || b <= 0.0 {
+        return 0.0;
+    }
+    let (small, large) = if a < b { (a, b) } else { (b, a) };
+    let ratio = small / large;
+    small / (1.0 + ratio.powi(SMOOTH_MIN_EXPONENT)).powf(1.0 / f64::from(SMOOTH_MIN_EXPONENT))
 }
 
 /// A smooth upper limit: `u` unchanged up to `limit − knee`, then bending
@@ -135,7 +163,8 @@ mod tests {
         };
         assert_eq!(desired_acceleration(&gains, &at_rest, 0.02), 0.0);
         // Moving at the braking curve's speed toward the target (stopping a
-        // flexion uses the extension-side limit, 50): no change asked.
+        // flexion uses the extension-side limit, 50): no change asked (to
+        // the smooth minimum's rounding, far from the linear branch here).
         let distance: f64 = 0.5;
         let on_curve = ServoInput {
             target: 1.0,
@@ -144,9 +173,9 @@ mod tests {
             velocity: (2.0 * 50.0 * distance).sqrt(),
             acceleration: 0.0,
         };
-        assert!(desired_acceleration(&gains, &on_curve, 0.0).abs() < 1e-9);
+        assert!(desired_acceleration(&gains, &on_curve, 0.0).abs() < 0.01);
         // Far from the target the speed limit holds: moving at it, no
-        // acceleration is asked; slower, it accelerates.
+        // acceleration is asked; slower, it accelerates at nearly the limit.
         let slow_return = ServoGains {
             negative_speed: 2.0,
             ..gains
@@ -157,12 +186,56 @@ mod tests {
             velocity: -2.0,
             ..at_rest
         };
-        assert!(desired_acceleration(&slow_return, &far, 0.0).abs() < 1e-9);
+        assert!(desired_acceleration(&slow_return, &far, 0.0).abs() < 0.01);
         let starting = ServoInput {
             velocity: 0.0,
             ..far
         };
-        assert_eq!(desired_acceleration(&slow_return, &starting, 0.0), -50.0);
+        let accelerating = desired_acceleration(&slow_return, &starting, 0.0);
+        assert!((-50.0..-49.0).contains(&accelerating), "{accelerating}");
+    }
+
+    #[test]
+    fn the_servo_has_no_corner_where_its_limits_take_over() {
+        let gains = ServoGains {
+            position_gain: 30.0,
+            velocity_gain: 60.0,
+            positive_acceleration: 450.0,
+            negative_acceleration: 40.0,
+            positive_speed: 20.0,
+            negative_speed: 8.0,
+        };
+        // Second differences of the asked acceleration along the distance
+        // and along the velocity stay of the order of the step squared
+        // times the curvature: no jump of the slope anywhere in a sweep that
+        // crosses the braking curve's branch point, the speed limit and both
+        // acceleration limits (the limits' knees are C1: their curvature
+        // jumps, which costs h² · slope²/knee ≈ 8e-3 here, far below a
+        // corner's h · slope jump ≈ 0.1).
+        let asked = |distance: f64, velocity: f64| {
+            desired_acceleration(
+                &gains,
+                &ServoInput {
+                    target: 0.0,
+                    target_velocity: 0.0,
+                    angle: distance,
+                    velocity,
+                    acceleration: 0.0,
+                },
+                0.0,
+            )
+        };
+        let h = 1e-4;
+        let mut largest: f64 = 0.0;
+        for i in 1..20_000 {
+            let d = 0.05 + i as f64 * 1e-4;
+            for v in [-12.0, -8.0, -4.0, 0.0, 2.0] {
+                let along_d = asked(d + h, v) - 2.0 * asked(d, v) + asked(d - h, v);
+                let along_v = asked(d, v + h) - 2.0 * asked(d, v) + asked(d, v - h);
+                largest = largest.max(along_d.abs()).max(along_v.abs());
+            }
+        }
+        assert!(largest < 0.03, "largest second difference {largest}");
     }
 
     #[test]
