@@ -36,7 +36,10 @@ HARNESS_KEEP_LIBRARY=1 valgrind --leak-check=full "$work/harness" "$work/fmu" 2>
     | grep -E 'ERROR SUMMARY|definitely lost|indirectly lost' | sed 's/^==[0-9]*== /valgrind: /'
 
 echo "== valgrind: fmpy robustness tests"
-selection=(-k "corrupt or null_callbacks or unknown or absurd or bad_steps or recovers or every_call_in_every_state and (doStep or getFMUstate or setReal)")
+# (Each initialization runs the stability analysis, and under valgrind a
+# default one costs seconds: the subset keeps the wrong-state calls of
+# fmi2DoStep only; --full runs them all.)
+selection=(-k "corrupt or null_callbacks or unknown or absurd or bad_steps or recovers or every_call_in_every_state and doStep")
 ((full)) && selection=()
 export ACTIVEARM_FMU=$PWD/target/fmu/ActiveArm.fmu
 PYTHONMALLOC=malloc valgrind --xml=yes --xml-file="$work/python.xml" --leak-check=no \
