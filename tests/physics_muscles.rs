@@ -304,3 +304,37 @@ fn force_velocity_and_length_behave() {
         "passive force when stretched"
     );
 }
+
+#[test]
+fn the_response_with_shared_muscle_states_is_the_response() {
+    use activearm::model::musculoskeletal::{
+        response, response_with, ExternalLoads, JointMotion, MuscleStates,
+    };
+    use activearm::model::{Arm, Inputs, Parameters};
+    let arm = Arm::initialized(Parameters::default(), Inputs::holding(1.0, 0.0), 0.0).unwrap();
+    let physics = arm.physics();
+    let loads = ExternalLoads {
+        shoulder_acceleration: [1.0, 0.0, -2.0],
+        hand_force: [0.0, 0.0, -5.0],
+        hand_moment: [0.0, -0.3, 0.1],
+    };
+    for (elbow_angle, forearm_angle, elbow_velocity, forearm_velocity, level) in [
+        (0.2, -1.0, 3.0, -1.0, 0.0),
+        (1.2, 0.0, -6.0, 2.0, 0.4),
+        (2.2, 1.0, 0.5, 0.0, 1.0),
+    ] {
+        let motion = JointMotion {
+            elbow_angle,
+            elbow_velocity,
+            forearm_angle,
+            forearm_velocity,
+        };
+        let active: [f64; activearm::model::MUSCLE_COUNT] =
+            std::array::from_fn(|m| level * (m as f64 + 1.0) / 9.0);
+        let muscles = MuscleStates::new(physics, 1.3, &motion);
+        assert_eq!(
+            response_with(physics, 0.4, &motion, &muscles, &active, &loads),
+            response(physics, 1.3, 0.4, &motion, &active, &loads)
+        );
+    }
+}

@@ -98,22 +98,17 @@ pub fn response_with(
     active: &[f64; MUSCLE_COUNT],
     loads: &ExternalLoads,
 ) -> Response {
-    let mut force = [0.0; MUSCLE_COUNT];
-    let (mut elbow_muscle_moment, mut forearm_muscle_moment) = (0.0, 0.0);
-    for m in 0..MUSCLE_COUNT {
-        let (path, parts) = (&muscles.paths[m], &muscles.tension[m]);
-        // As muscle_force: a·(active part at full activation) + passive.
-        let tension = active[m] * parts.active_at_full_activation + parts.passive;
-        force[m] = tension;
-        elbow_muscle_moment += tension * path.elbow_moment_arm;
-        forearm_muscle_moment += tension * path.forearm_moment_arm;
-    }
+    // As muscle_force: a·(active part at full activation) + passive.
+    let force = std::array::from_fn(|m| {
+        let parts = &muscles.tension[m];
+        active[m] * parts.active_at_full_activation + parts.passive
+    });
     motion_under(
         physics,
         shoulder_flexion,
         motion,
+        &muscles.paths,
         force,
-        (elbow_muscle_moment, forearm_muscle_moment),
         loads,
     )
 }
@@ -129,47 +124,41 @@ pub fn response(
     active: &[f64; MUSCLE_COUNT],
     loads: &ExternalLoads,
 ) -> Response {
-    // Muscles: tension along each path, moments by its moment arms.
-    let mut force = [0.0; MUSCLE_COUNT];
-    let (mut elbow_muscle_moment, mut forearm_muscle_moment) = (0.0, 0.0);
+    // Muscles: tension along each path (the active part skipped where the
+    // muscle is inactive).
     let paths = physics
         .paths()
         .at_pose(&Pose::new(motion.elbow_angle, motion.forearm_angle));
-    for (m, (muscle, path)) in physics.muscles().iter().zip(&paths).enumerate() {
-        let tension = muscle_force(
-            muscle,
+    let force = std::array::from_fn(|m| {
+        let path = &paths[m];
+        muscle_force(
+            &physics.muscles()[m],
             active[m],
             path.length,
             lengthening_velocity(path, motion),
             strength_scale,
         )
-        .tension;
-        force[m] = tension;
-        elbow_muscle_moment += tension * path.elbow_moment_arm;
-        forearm_muscle_moment += tension * path.forearm_moment_arm;
-    }
-
-    motion_under(
-        physics,
-        shoulder_flexion,
-        motion,
-        force,
-        (elbow_muscle_moment, forearm_muscle_moment),
-        loads,
-    )
+        .tension
+    });
+    motion_under(physics, shoulder_flexion, motion, &paths, force, loads)
 }
 
-/// The response in `motion` with the muscles' tensions `force` (N) and
-/// their net moments (elbow, forearm; N·m): the passive joints, gravity,
-/// vehicle motion and hand loads added, then the accelerations.
+/// The response in `motion` with the muscles' tensions `force` (N) along
+/// `paths`: their net moments by the moment arms, the passive joints,
+/// gravity, vehicle motion and hand loads added, then the accelerations.
 fn motion_under(
     physics: &Physics,
     shoulder_flexion: f64,
     motion: &JointMotion,
+    paths: &[PathPoint; MUSCLE_COUNT],
     force: [f64; MUSCLE_COUNT],
-    (elbow_muscle_moment, forearm_muscle_moment): (f64, f64),
     loads: &ExternalLoads,
 ) -> Response {
+    let (mut elbow_muscle_moment, mut forearm_muscle_moment) = (0.0, 0.0);
+    for (tension, path) in force.iter().zip(paths) {
+        elbow_muscle_moment += tension * path.elbow_moment_arm;
+        forearm_muscle_moment += tension * path.forearm_moment_arm;
+    }
     // Passive joints, gravity, vehicle motion and hand loads; then motion.
     let (elbow_external, forearm_external) = external_moments(
         &physics.segments,
