@@ -337,6 +337,11 @@ impl Arm {
                     if best.growth_rate < -required {
                         return;
                     }
+                    // The best so far is analysed already (the given gains
+                    // at first, a pass's result in the later passes).
+                    if (elbow, forearm) == (best.elbow, best.forearm) {
+                        continue;
+                    }
                     arm.feedback_scale = FeedbackScale {
                         elbow,
                         forearm,
