@@ -32,14 +32,20 @@ fn largest_difference(a: &[f64], b: &[f64]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Errors at the default step h and at 2h against h/16, and the order.
-fn errors(switch: f64, sample: f64) -> (f64, f64, f64) {
+/// The errors at the default step h and at 2h against h/16: the order is
+/// at least 2 and the error at h below 1e-5 rad.
+fn assert_second_order_or_better(switch: f64, sample: f64) {
     let h = Parameters::default().solver_step_size;
     let duration = 0.2;
     let reference = flexion(h / 16.0, switch, sample, duration);
     let coarse = largest_difference(&flexion(2.0 * h, switch, sample, duration), &reference);
     let fine = largest_difference(&flexion(h, switch, sample, duration), &reference);
-    (coarse, fine, (coarse / fine).log2())
+    let order = (coarse / fine).log2();
+    eprintln!("2h: {coarse:.3e} rad, h: {fine:.3e} rad, order {order:.2}");
+    assert!(
+        order >= 2.0 && fine < 1e-5,
+        "error {coarse:.3e} rad at 2h, {fine:.3e} rad at h: order {order:.2}"
+    );
 }
 
 #[test]
@@ -49,22 +55,12 @@ fn the_default_configuration_converges_at_second_order_or_better() {
     // integrated across that jump, or a linear interpolation of the
     // delayed command, made the error 1.5e-3 rad at the default step and
     // first order.
-    let (coarse, fine, order) = errors(0.1, 1e-3);
-    eprintln!("2h: {coarse:.3e} rad, h: {fine:.3e} rad, order {order:.2}");
-    assert!(
-        order >= 2.0 && fine < 1e-5,
-        "error {coarse:.3e} rad at 2h, {fine:.3e} rad at h: order {order:.2}"
-    );
+    assert_second_order_or_better(0.1, 1e-3);
 }
 
 #[test]
 fn an_input_change_between_grid_points_keeps_the_order() {
     // Changed 0.1 ms past a grid point, the jump arrives one delay later,
     // between grid points too: the step ends there.
-    let (coarse, fine, order) = errors(0.1001, 1e-3);
-    eprintln!("2h: {coarse:.3e} rad, h: {fine:.3e} rad, order {order:.2}");
-    assert!(
-        order >= 2.0 && fine < 1e-5,
-        "error {coarse:.3e} rad at 2h, {fine:.3e} rad at h: order {order:.2}"
-    );
+    assert_second_order_or_better(0.1001, 1e-3);
 }

@@ -118,7 +118,7 @@ const SMOOTH_MIN_EXPONENT: i32 = 8;
 
 /// A smooth minimum of two non-negative speeds, a·b/(a⁸ + b⁸)^(1/8): the
 /// smaller where they differ (within 1 % once they differ by a factor
-/// 1.8), 8 % below them where they are equal, 0 where either is.
+/// 1.4), 8 % below them where they are equal, 0 where either is.
 fn smooth_min(a: f64, b: f64) -> f64 {
     if a <= 0.0 || b <= 0.0 {
         return 0.0;
@@ -197,14 +197,8 @@ mod tests {
 
     #[test]
     fn the_servo_has_no_corner_where_its_limits_take_over() {
-        let gains = ServoGains {
-            position_gain: 30.0,
-            velocity_gain: 60.0,
-            positive_acceleration: 450.0,
-            negative_acceleration: 40.0,
-            positive_speed: 20.0,
-            negative_speed: 8.0,
-        };
+        // The default elbow servo.
+        let gains = crate::model::Parameters::default().human_servo_elbow;
         // Second differences of the asked acceleration along the distance
         // and along the velocity stay of the order of the step squared
         // times the curvature: no jump of the slope anywhere in a sweep that
