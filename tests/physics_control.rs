@@ -167,15 +167,27 @@ fn extreme(
 fn joint_limits_hold_under_full_activation() {
     let tolerance = 0.05;
     // Every muscle at full activation (controller off, co-contraction 1):
-    // flexion outweighs extension and drives the elbow into its upper stop.
+    // flexion outweighs extension until the flexors shorten past their
+    // force-length optimum (41 N·m of flexion at 130°, MoBL 40, against 37
+    // of extension there), so the elbow flexes to well beyond 2 rad, inside
+    // its range.
     let all_on = extreme(1.2, 0.0, 1.0, 0.0);
     assert!(
-        all_on.1 <= ELBOW_RANGE.1 + tolerance && all_on.1 > ELBOW_RANGE.1 - 0.1,
+        all_on.1 <= ELBOW_RANGE.1 + tolerance && all_on.1 > 2.1,
         "{all_on:?}"
     );
-    // Saturated agonists driven at the limits (targets beyond, clamped to the range).
+    // Saturated agonists driven at the limits (targets beyond, clamped to the
+    // range): the elbow reaches its stop and the stop holds it; the forearm
+    // turns far toward its own (at full flexion PT is short and weak, so it
+    // need not reach the pronation stop against the passive supination).
     for (elbow, forearm) in [(10.0, 10.0), (-10.0, -10.0)] {
         let s = extreme(elbow, forearm, 0.0, 1.0e4);
+        let reached = if elbow > 0.0 {
+            (s.1 > ELBOW_RANGE.1 - 0.1, s.3 > 0.5 * PRONATION_RANGE.1)
+        } else {
+            (s.0 < ELBOW_RANGE.0 + 0.1, s.2 < 0.5 * PRONATION_RANGE.0)
+        };
+        assert_eq!(reached, (true, true), "limits not approached: {s:?}");
         assert!(
             s.0 >= ELBOW_RANGE.0 - tolerance && s.1 <= ELBOW_RANGE.1 + tolerance,
             "elbow {s:?}"

@@ -32,19 +32,20 @@ fn largest_difference(a: &[f64], b: &[f64]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// The errors at the default step h and at 2h against h/16: the order is
-/// at least 2 and the error at h below 1e-5 rad.
+/// The errors at the default step h and at h/2 against h/32: the order is
+/// at least 2 and the error at h below 1e-5 rad. (Against h, 2h = 0.5 ms is
+/// not yet in the asymptotic range: its error can come out below h's.)
 fn assert_second_order_or_better(switch: f64, sample: f64) {
     let h = Parameters::default().solver_step_size;
     let duration = 0.2;
-    let reference = flexion(h / 16.0, switch, sample, duration);
-    let coarse = largest_difference(&flexion(2.0 * h, switch, sample, duration), &reference);
-    let fine = largest_difference(&flexion(h, switch, sample, duration), &reference);
+    let reference = flexion(h / 32.0, switch, sample, duration);
+    let coarse = largest_difference(&flexion(h, switch, sample, duration), &reference);
+    let fine = largest_difference(&flexion(h / 2.0, switch, sample, duration), &reference);
     let order = (coarse / fine).log2();
-    eprintln!("2h: {coarse:.3e} rad, h: {fine:.3e} rad, order {order:.2}");
+    eprintln!("h: {coarse:.3e} rad, h/2: {fine:.3e} rad, order {order:.2}");
     assert!(
-        order >= 2.0 && fine < 1e-5,
-        "error {coarse:.3e} rad at 2h, {fine:.3e} rad at h: order {order:.2}"
+        order >= 2.0 && coarse < 1e-5,
+        "error {coarse:.3e} rad at h, {fine:.3e} rad at h/2: order {order:.2}"
     );
 }
 

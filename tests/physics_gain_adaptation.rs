@@ -13,14 +13,6 @@ use activearm::model::controller::{Allocation, DesiredMotion};
 use activearm::model::{Arm, Inputs, Parameters};
 use fmi_common::Fmu;
 
-fn still(angle: f64) -> DesiredMotion {
-    DesiredMotion {
-        angle,
-        velocity: 0.0,
-        acceleration: 0.0,
-    }
-}
-
 /// The active states that hold a posture (elbow, pronation, shoulder
 /// flexion, payload) with a co-contraction level, within a reserve.
 fn holding(
@@ -39,8 +31,8 @@ fn holding(
         p.muscle_strength_scale,
         cocontraction,
         reserve,
-        &still(elbow),
-        &still(pronation),
+        &DesiredMotion::holding(elbow),
+        &DesiredMotion::holding(pronation),
     )
     .active(0.0, 0.0)
 }
@@ -71,8 +63,9 @@ fn cocontraction_takes_only_the_room_the_task_leaves() {
     let neutral = (1.57, 0.0, 0.0, 0.0);
     assert_eq!(holding(neutral, 0.3, reserve), holding(neutral, 0.3, 1.0));
     // A muscle the task alone takes past the reserve leaves no room: the
-    // hold is the relaxed one.
-    let loaded = (0.2, 1.0, std::f64::consts::FRAC_PI_2, 2.0);
+    // hold is the relaxed one (PT holding a pronated forearm at 2.2 rad,
+    // upper arm raised, 2 kg).
+    let loaded = (2.2, 1.0, std::f64::consts::FRAC_PI_2, 2.0);
     assert!(largest(&holding(loaded, 0.0, f64::INFINITY)) > reserve);
     assert_eq!(
         holding(loaded, 0.25, reserve),
@@ -82,35 +75,35 @@ fn cocontraction_takes_only_the_room_the_task_leaves() {
 
 #[test]
 fn adapt_gains_scales_each_joint_where_one_factor_for_both_cannot_stabilise() {
-    // Forearm nearly upright (shoulder flexed 90°, elbow 1.8 rad) with 2 kg
-    // behind a 50 ms delay: the given gains grow; the search finds factors
-    // that differ between the joints and a loop that decays.
+    // Upper arm raised 90°, elbow nearly straight (forearm reaching forward)
+    // with 1 kg behind a 25 ms delay: the given gains grow; the search finds
+    // factors that differ between the joints and a loop that decays.
     let mut p = Parameters::default();
-    p.neural_delay = 0.05;
+    p.neural_delay = 0.025;
     p.shoulder_flexion = std::f64::consts::FRAC_PI_2;
-    p.hand_payload_mass = 2.0;
-    p.elbow_angle_start = 1.8;
-    let arm = Arm::initialized(p.clone(), Inputs::holding(1.8, 0.0), 0.0).unwrap();
+    p.hand_payload_mass = 1.0;
+    p.elbow_angle_start = 0.2;
+    let arm = Arm::initialized(p.clone(), Inputs::holding(0.2, 0.0), 0.0).unwrap();
     let scale = arm.feedback_scale();
     assert!(scale.given_growth_rate > 0.0, "{scale:?}");
     assert!(scale.growth_rate < -1.0, "{scale:?}");
     assert_ne!(scale.elbow, scale.forearm, "{scale:?}");
     // Without adaptation the gains stay as given, and grow.
     p.controller_adapt_gains = false;
-    let given = Arm::initialized(p, Inputs::holding(1.8, 0.0), 0.0).unwrap();
+    let given = Arm::initialized(p, Inputs::holding(0.2, 0.0), 0.0).unwrap();
     assert!(given.feedback_scale().is_given());
     assert!(given.feedback_scale().growth_rate > 0.0);
 }
 
 #[test]
 fn a_hold_that_decays_slowly_is_warned_about_naming_the_gains() {
-    // Elbow 0.2 rad with the upper arm raised 90° (forearm above the
-    // horizontal) behind a 50 ms delay: the best factors decay, but slower
-    // than the 1 1/s asked, and the initialization says so.
+    // The same reach with 1 kg behind a 50 ms delay: the best factors
+    // decay, but slower than the 1 1/s asked, and the initialization says so.
     let fmu = Fmu::new();
     for (name, value) in [
         ("elbow.angle_start", 0.2),
         ("shoulder.flexion", std::f64::consts::FRAC_PI_2),
+        ("hand.payload_mass", 1.0),
         ("neural_delay", 0.05),
         ("elbow.target", 0.2),
     ] {
@@ -136,4 +129,49 @@ fn a_hold_that_decays_slowly_is_warned_about_naming_the_gains() {
     // The default posture's hold decays fast enough: no warning.
     let quiet = Fmu::new();
     assert_eq!(quiet.initialize_allowing_instability(), fmi2Status::fmi2OK);
+}
+
+#[test]
+fn a_configuration_initialized_again_gets_the_same_arm_and_no_other_does() {
+    // Near the default posture (elbow 0.2 rad) the gains must be smaller; at
+    // 90° the given ones suffice. The angles are used by no other test, so
+    // each first initialization runs the search and the second is recalled.
+    let at = |elbow: f64| {
+        let mut p = Parameters::default();
+        p.elbow_angle_start = elbow;
+        Arm::initialized(p, Inputs::holding(elbow, 0.0), 0.0).unwrap()
+    };
+    let (extended, right_angle) = (0.200_000_1, 1.570_000_1);
+    let first_extended = at(extended);
+    let first_right_angle = at(right_angle);
+    assert!(!first_extended.feedback_scale().is_given());
+    assert!(first_right_angle.feedback_scale().is_given());
+    // Recalled, each gets its own choice and the same settled arm.
+    assert_eq!(at(extended).snapshot(), first_extended.snapshot());
+    assert_eq!(at(right_angle).snapshot(), first_right_angle.snapshot());
+}
+
+#[test]
+fn a_hold_near_the_reserve_with_cocontraction_is_stable() {
+    // Pronated forearm with the upper arm raised 90°, elbow 1.7 rad: PT holds
+    // near the reserve, so co-contraction is cut back. When the cut-back
+    // followed the motion's allocation instead of the pose's hold, the
+    // internal model grew at +661 1/s here, whatever the gains and delay.
+    for cocontraction in [0.1, 0.25, 0.5] {
+        let mut p = Parameters::default();
+        p.elbow_angle_start = 1.7;
+        p.forearm_angle_start = 1.0;
+        p.shoulder_flexion = std::f64::consts::FRAC_PI_2;
+        p.controller_adapt_gains = false;
+        let inputs = Inputs {
+            cocontraction,
+            ..Inputs::holding(1.7, 1.0)
+        };
+        let arm = Arm::initialized(p, inputs, 0.0).unwrap();
+        let growth = arm.feedback_scale().growth_rate;
+        assert!(
+            growth < -1.0,
+            "co-contraction {cocontraction}: {growth} 1/s"
+        );
+    }
 }

@@ -3,6 +3,10 @@
 
 use std::f64::consts::FRAC_PI_2;
 
+mod common;
+
+use common::DataTable;
+
 use activearm::model::controller::MUSCLE_ROLES;
 use activearm::model::joint::{ELBOW_RANGE, PRONATION_RANGE};
 use activearm::model::muscle::{
@@ -116,22 +120,18 @@ fn path_lengths_match_mobl_at_the_reference_pose() {
 
 /// Rows of a MoBL moment-arm table: (angle in rad, [elbow arms; 9], [pronation arms; 9]) in m.
 fn mobl_table(file: &str) -> Vec<(f64, Vec<f64>, Vec<f64>)> {
-    let text =
-        std::fs::read_to_string(format!("{}/data/{file}", env!("CARGO_MANIFEST_DIR"))).unwrap();
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let column = |name: &str| header.iter().position(|h| *h == name).unwrap();
-    let elbow_columns: Vec<usize> = MuscleId::ALL
+    let table = DataTable::read(file);
+    let columns = |suffix: &str| -> Vec<usize> {
+        MuscleId::ALL
+            .iter()
+            .map(|m| table.column(&format!("{}_{suffix}", m.name())))
+            .collect()
+    };
+    let (elbow_columns, prosup_columns) = (columns("r_elbow_mm"), columns("r_prosup_mm"));
+    table
+        .rows
         .iter()
-        .map(|m| column(&format!("{}_r_elbow_mm", m.name())))
-        .collect();
-    let prosup_columns: Vec<usize> = MuscleId::ALL
-        .iter()
-        .map(|m| column(&format!("{}_r_prosup_mm", m.name())))
-        .collect();
-    lines
-        .map(|line| {
-            let cells: Vec<f64> = line.split(',').map(|c| c.parse().unwrap()).collect();
+        .map(|cells| {
             (
                 cells[0].to_radians(),
                 elbow_columns.iter().map(|&c| cells[c] / 1000.0).collect(),
@@ -209,77 +209,6 @@ fn muscle_roles_match_the_anatomy() {
             "{muscle:?} pronation role"
         );
     }
-}
-
-/// Isometric moment (N·m) about the elbow or forearm axis of the muscles
-/// whose moment arm there has the given sign, all at full activation.
-fn isometric_moment(elbow: f64, forearm: f64, about_elbow: bool, sign: f64) -> f64 {
-    muscles()
-        .iter()
-        .map(|m| {
-            let at = m.path().at(elbow, forearm);
-            let arm = if about_elbow {
-                at.elbow_moment_arm
-            } else {
-                at.forearm_moment_arm
-            };
-            if arm * sign > 0.0 {
-                muscle_force(m, 1.0, at.length, 0.0, 1.0).tension * arm
-            } else {
-                0.0
-            }
-        })
-        .sum()
-}
-
-#[test]
-fn flexion_strength_peaks_near_90_degrees_within_the_literature_range() {
-    let angles: Vec<f64> = (0..=140).map(|d| (d as f64).to_radians()).collect();
-    let moments: Vec<f64> = angles
-        .iter()
-        .map(|&a| isometric_moment(a, 0.0, true, 1.0))
-        .collect();
-    let (peak_index, peak) =
-        moments.iter().enumerate().fold(
-            (0, 0.0),
-            |best, (i, &m)| if m > best.1 { (i, m) } else { best },
-        );
-    let peak_angle = angles[peak_index].to_degrees();
-    // Adult men: 60–90 N·m (anatomy.md [lit]); MoBL: 89 N·m at 90°.
-    assert!(
-        (60.0..=90.0).contains(&peak),
-        "peak flexion moment {peak} N·m"
-    );
-    assert!(
-        (75.0..=105.0).contains(&peak_angle),
-        "peak at {peak_angle}°"
-    );
-    assert!(
-        moments[0] < 0.5 * peak,
-        "weaker when extended: {}",
-        moments[0]
-    );
-}
-
-#[test]
-fn extension_pronation_and_supination_strength() {
-    let extension = -isometric_moment(FRAC_PI_2, 0.0, true, -1.0);
-    // ≈40 N·m (MoBL), 40–50 N·m in adult men (anatomy.md).
-    assert!(
-        (35.0..=50.0).contains(&extension),
-        "extension {extension} N·m"
-    );
-    let pronation = isometric_moment(FRAC_PI_2, 0.0, false, 1.0);
-    let supination = -isometric_moment(FRAC_PI_2, 0.0, false, -1.0);
-    // MoBL: pronation ≈7, supination ≈15 N·m; adult men 7–10 and 10–15 N·m.
-    assert!(
-        (5.0..=10.0).contains(&pronation),
-        "pronation {pronation} N·m"
-    );
-    assert!(
-        (10.0..=16.0).contains(&supination),
-        "supination {supination} N·m"
-    );
 }
 
 #[test]

@@ -13,10 +13,11 @@ use super::controller::{
 use super::delay_line::{Command, DelayLine};
 use super::dynamics::{forearm_axis, gravity_energy, kinetic_energy};
 use super::error::{SetupError, StepError};
+use super::gain_memo;
 use super::inputs::Inputs;
 use super::integrator::{next_step_end, rk4_step_from};
 use super::joint::PassiveJoint;
-use super::muscle::{muscles, MuscleProperties, PathGeometry, MUSCLE_COUNT};
+use super::muscle::{muscles_at_shoulder_flexion, MuscleProperties, PathGeometry, MUSCLE_COUNT};
 use super::musculoskeletal::{response, response_with, ExternalLoads, JointMotion, MuscleStates};
 use super::outputs::Outputs;
 use super::parameters::{ControllerMode, Parameters};
@@ -92,11 +93,21 @@ const PAPER_FACTORS: [(f64, f64); 16] = [
 
 /// Share of the voluntary command's limit over which it bends (soft limit).
 pub const MAX_EXCITATION_KNEE: f64 = 0.25;
-/// Bisection steps of the start equilibrium's search (resolution 2⁻⁴⁰ of
-/// the PID output range).
-const EQUILIBRIUM_BISECTIONS: usize = 40;
-/// Gauss–Seidel sweeps over the two DOFs of that search.
-const EQUILIBRIUM_SWEEPS: usize = 6;
+/// Width of the bracket (of the PID output range −1…1) at which the start
+/// equilibrium's 1-D searches stop: 2⁻⁴⁰ of the range, as the bisection
+/// they replace reached.
+const EQUILIBRIUM_RESOLUTION: f64 = 2.0 / 1_099_511_627_776.0;
+/// Most steps of one such search (each halves the bracket at least every
+/// third step, so 3 × 40 always suffice).
+const EQUILIBRIUM_SEARCH_STEPS: usize = 120;
+/// Most Gauss–Seidel sweeps over the two DOFs of that search; it stops
+/// when a sweep moves neither output by more than [`EQUILIBRIUM_TOLERANCE`]
+/// (the coupling between the joints' outputs sets the rate: 6 sweeps left
+/// a start acceleration of 0.03 rad/s² at some postures).
+const EQUILIBRIUM_SWEEPS: usize = 40;
+/// Change of a PID output (of the range −1…1) below which a sweep has
+/// converged: near the bisection's resolution.
+const EQUILIBRIUM_TOLERANCE: f64 = 1e-11;
 
 /// Largest phase ω·h of the end stops' oscillation in one RK4 step (rad):
 /// well inside RK4's stability limit (2.8) and accurate enough in an impact.
@@ -104,7 +115,8 @@ const MAX_STIFF_PHASE_PER_STEP: f64 = 0.5;
 /// Most sub-steps one internal step is split into.
 const MAX_SUBSTEPS: usize = 4096;
 
-/// The physical constants of one arm, derived from its parameters.
+/// The physical constants of one arm, derived from its parameters (the
+/// biarticular muscles at its `shoulder.flexion`).
 #[derive(Debug, Clone)]
 pub struct Physics {
     /// The muscles, and their paths evaluated together (built from them):
@@ -119,7 +131,7 @@ pub struct Physics {
 impl Physics {
     /// The cited anatomy, scaled and loaded as the parameters say.
     pub fn new(parameters: &Parameters) -> Self {
-        let muscles = muscles();
+        let muscles = muscles_at_shoulder_flexion(parameters.shoulder_flexion);
         Physics {
             muscles,
             paths: PathGeometry::new(&muscles),
@@ -297,7 +309,8 @@ impl Arm {
     /// joints alike, then on the elbow's and then on the forearm's gains
     /// alone; the first that decays fast enough (else the best) is applied,
     /// and the arm is settled again with them. Each candidate costs one
-    /// settling and one analysis (a few ms).
+    /// settling and one analysis (a few ms); a configuration initialized
+    /// before in the process reuses its choice ([`gain_memo`]).
     pub fn initialized(
         parameters: Parameters,
         inputs: Inputs,
@@ -311,6 +324,10 @@ impl Arm {
             forearm_target: parameters.forearm_angle_start,
             ..inputs
         };
+        let memo_key = gain_memo::key(&parameters, &holding_inputs, start_time);
+        if let Some(best) = gain_memo::recall(&memo_key) {
+            return Arm::with_feedback_scale(parameters, inputs, start_time, best);
+        }
         let mut arm = Arm::new(parameters.clone(), holding_inputs, start_time)?;
         let given = analyse(&arm).growth_rate;
         let mut best = FeedbackScale {
@@ -375,8 +392,19 @@ impl Arm {
             let elbow = best.elbow;
             search(&mut factors.iter().map(|f| (elbow, factor(f))), &mut best);
         }
+        gain_memo::remember(memo_key, best);
+        Arm::with_feedback_scale(parameters, inputs, start_time, best)
+    }
+
+    /// [`Arm::new`] with the given feedback scale, settled with it.
+    fn with_feedback_scale(
+        parameters: Parameters,
+        inputs: Inputs,
+        start_time: f64,
+        scale: FeedbackScale,
+    ) -> Result<Arm, SetupError> {
         let mut arm = Arm::new(parameters, inputs, start_time)?;
-        arm.feedback_scale = best;
+        arm.feedback_scale = scale;
         arm.settle();
         arm.check_finite()?;
         Ok(arm)
@@ -503,38 +531,32 @@ impl Arm {
             (r.elbow_acceleration, r.forearm_acceleration)
         };
         let bisect = |f: &dyn Fn(f64) -> f64| {
-            let (mut low, mut high) = (-1.0_f64, 1.0_f64);
-            if f(low) >= 0.0 {
+            let (low, high) = (-1.0_f64, 1.0_f64);
+            let (f_low, f_high) = (f(low), f(high));
+            if f_low >= 0.0 {
                 return low;
             }
-            if f(high) <= 0.0 {
+            if f_high <= 0.0 {
                 return high;
             }
-            for _ in 0..EQUILIBRIUM_BISECTIONS {
-                let middle = 0.5 * (low + high);
-                if f(middle) < 0.0 {
-                    low = middle;
-                } else {
-                    high = middle;
-                }
-            }
-            0.5 * (low + high)
+            root_in_bracket(f, (low, f_low), (high, f_high))
         };
         let mut outputs = (0.0, 0.0);
         for _ in 0..EQUILIBRIUM_SWEEPS {
+            let before = outputs;
             outputs.0 = bisect(&|o| accelerations((o, outputs.1)).0);
             outputs.1 = bisect(&|o| accelerations((outputs.0, o)).1);
+            if (outputs.0 - before.0).abs() <= EQUILIBRIUM_TOLERANCE
+                && (outputs.1 - before.1).abs() <= EQUILIBRIUM_TOLERANCE
+            {
+                break;
+            }
         }
         outputs
     }
 
     /// The internal model's allocation for holding `rest`.
     fn holding_allocation(&self, rest: &JointMotion) -> Allocation {
-        let still = |angle: f64| DesiredMotion {
-            angle,
-            velocity: 0.0,
-            acceleration: 0.0,
-        };
         let p = &self.parameters;
         Allocation::new(
             &self.physics,
@@ -542,8 +564,8 @@ impl Arm {
             p.muscle_strength_scale,
             self.inputs.cocontraction,
             self.reserve_limit(),
-            &still(rest.elbow_angle),
-            &still(rest.forearm_angle),
+            &DesiredMotion::holding(rest.elbow_angle),
+            &DesiredMotion::holding(rest.forearm_angle),
         )
     }
 
@@ -1241,4 +1263,50 @@ fn feedback_excitations(
     let (elbow_scale, forearm_scale) = allocation.feedback_moment_scale();
     let with = allocation.active(elbow_output * elbow_scale, forearm_output * forearm_scale);
     std::array::from_fn(|m| with[m] - wanted[m])
+}
+
+/// The root of an increasing `f` in the bracket (low, f(low) < 0) …
+/// (high, f(high) > 0), to [`EQUILIBRIUM_RESOLUTION`]: regula falsi with the
+/// Illinois modification (superlinear where `f` is smooth), every third step
+/// a bisection, so that the bracket halves at least that often even where
+/// `f` is flat (saturated muscles) or kinked (clamped activations).
+fn root_in_bracket(
+    f: &dyn Fn(f64) -> f64,
+    (mut low, mut f_low): (f64, f64),
+    (mut high, mut f_high): (f64, f64),
+) -> f64 {
+    // Which end was kept last time (−1 low, +1 high): the Illinois rule
+    // halves the kept end's value when it is kept twice.
+    let mut kept = 0;
+    for step in 0..EQUILIBRIUM_SEARCH_STEPS {
+        if high - low <= EQUILIBRIUM_RESOLUTION {
+            break;
+        }
+        let secant = (low * f_high - high * f_low) / (f_high - f_low);
+        let x = if step % 3 == 2 || !(secant > low && secant < high) {
+            0.5 * (low + high)
+        } else {
+            secant
+        };
+        let fx = f(x);
+        if fx == 0.0 {
+            return x;
+        }
+        if fx < 0.0 {
+            low = x;
+            f_low = fx;
+            if kept == 1 {
+                f_high *= 0.5;
+            }
+            kept = 1;
+        } else {
+            high = x;
+            f_high = fx;
+            if kept == -1 {
+                f_low *= 0.5;
+            }
+            kept = -1;
+        }
+    }
+    0.5 * (low + high)
 }

@@ -15,6 +15,7 @@ pub mod controller;
 pub mod delay_line;
 pub mod dynamics;
 pub mod error;
+pub mod gain_memo;
 pub mod inputs;
 pub mod integrator;
 pub mod joint;

@@ -156,10 +156,14 @@ impl Default for Parameters {
                 positive_speed: 20.0,
                 negative_speed: 20.0,
             },
+            // kd 0.035 (0.05 before the muscles got MoBL's curves, issue 11):
+            // at 0.05 the relaxed impedance step overshot by only 0.6–0.8 %,
+            // at 0.03 the 1 kg drop and the relaxed braking did not recover
+            // in time (scenarios 3, 6, 8; in sample for this choice).
             human_pid_elbow: PidGains {
                 kp: 0.5,
                 ki: 1.5,
-                kd: 0.05,
+                kd: 0.035,
             },
             human_pid_forearm: PidGains {
                 kp: 0.5,

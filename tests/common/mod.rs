@@ -28,3 +28,32 @@ pub fn run(arm: &mut Arm, duration: f64, step: f64, mut observe: impl FnMut(&Arm
         observe(arm);
     }
 }
+
+/// A numeric CSV table of `data/` (MoBL's tables): its column names and rows.
+pub struct DataTable {
+    header: Vec<String>,
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl DataTable {
+    /// The table `data/<file>`; panics on a missing file or a cell that is
+    /// not a number.
+    pub fn read(file: &str) -> Self {
+        let path = format!("{}/data/{file}", env!("CARGO_MANIFEST_DIR"));
+        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+        let mut lines = text.lines();
+        let header = lines.next().unwrap().split(',').map(String::from).collect();
+        let rows = lines
+            .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+            .collect();
+        DataTable { header, rows }
+    }
+
+    /// The index of the named column; panics if there is none.
+    pub fn column(&self, name: &str) -> usize {
+        self.header
+            .iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("no column {name}"))
+    }
+}

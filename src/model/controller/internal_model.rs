@@ -39,6 +39,17 @@ pub struct DesiredMotion {
     pub acceleration: f64,
 }
 
+impl DesiredMotion {
+    /// Held still at `angle` (rad): no velocity, no acceleration.
+    pub fn holding(angle: f64) -> Self {
+        DesiredMotion {
+            angle,
+            velocity: 0.0,
+            acceleration: 0.0,
+        }
+    }
+}
+
 /// What the internal model knows at one pose and motion: each muscle's
 /// moments at full activation, the co-contraction baseline, and the moments
 /// the desired motion still needs from the muscles. [`Allocation::active`]
@@ -65,12 +76,12 @@ impl Allocation {
     /// The allocation for the desired motion of both joints, on top of the
     /// co-contraction level (balanced: see [`Allocation::balanced`]), the
     /// level reduced where it would leave a muscle above `reserve` (its
-    /// active state, 0–1) for the motion: co-contraction takes only the room
-    /// the task leaves (a muscle that holds the posture near its limit
+    /// active state, 0–1) holding the pose: co-contraction takes only the
+    /// room the hold leaves (a muscle that holds the posture near its limit
     /// cannot co-contract on top, and a saturated muscle has no feedback
     /// left), so that at such postures the feedback keeps its authority.
-    /// The largest level that keeps every muscle within the reserve is found
-    /// from the allocations without and with the asked co-contraction (each
+    /// The largest level that keeps every muscle's hold within the reserve is
+    /// found from the holds without and with the asked co-contraction (each
     /// muscle's active state is nearly linear in the level, refined a few
     /// times), and is never raised above the asked one.
     pub fn new(
@@ -115,22 +126,55 @@ impl Allocation {
     ) -> Self {
         let at =
             |level: f64| Self::balanced(physics, shoulder_flexion, level, elbow, forearm, muscles);
-        let asked = at(cocontraction);
         if cocontraction <= 0.0 {
-            return asked;
+            return at(0.0);
         }
-        let with = asked.active(0.0, 0.0);
+        // The room is the one the *hold* of the pose leaves (no desired
+        // acceleration, and no joint damping): the share then depends on the
+        // pose and on the muscles' speed (their force-velocity capacity, as
+        // evaluated in `muscles`), not on what the motion asks, which reaches
+        // the muscles on top as it would without a cut-back. Taken from the
+        // motion's own allocation, the share would absorb every change of the
+        // motion's demand on the most loaded muscle, pin that muscle at the
+        // reserve and leave the motion without it (the internal model went
+        // unstable at such postures).
+        let (elbow_still, forearm_still) = (
+            DesiredMotion::holding(elbow.angle),
+            DesiredMotion::holding(forearm.angle),
+        );
+        // A motion that is the hold itself (the start, a settled hold) takes
+        // the hold's allocation as it is, not computed a second time.
+        let is_hold = (*elbow, *forearm) == (elbow_still, forearm_still);
+        let hold = |level: f64| {
+            Self::balanced(
+                physics,
+                shoulder_flexion,
+                level,
+                &elbow_still,
+                &forearm_still,
+                muscles,
+            )
+        };
+        let final_at = |level: f64, hold_there: Allocation| {
+            if is_hold {
+                hold_there
+            } else {
+                at(level)
+            }
+        };
+        let mut current = hold(cocontraction);
+        let with = current.active(0.0, 0.0);
         if with.iter().all(|&a| a <= reserve) {
-            return asked;
+            return final_at(cocontraction, current);
         }
-        let without = at(0.0).active(0.0, 0.0);
+        let without = hold(0.0).active(0.0, 0.0);
         // The share of the asked level that brings the most loaded muscle to
         // the reserve, from the line through the hold without and with the
         // current share (each muscle's active state is nearly linear in the
         // level), refined a few times. A muscle the task alone takes beyond
         // the reserve leaves no room (share 0); the share is continuous in
-        // the pose and motion.
-        let (mut share, mut current, mut active) = (1.0, asked, with);
+        // the pose.
+        let (mut share, mut active) = (1.0, with);
         for _ in 0..CUT_BACK_REFINEMENTS {
             let next = (0..MUSCLE_COUNT)
                 .filter(|&m| active[m] > reserve)
@@ -146,10 +190,10 @@ impl Allocation {
                 break;
             }
             share = next;
-            current = at(cocontraction * share);
+            current = hold(cocontraction * share);
             active = current.active(0.0, 0.0);
         }
-        current
+        final_at(cocontraction * share, current)
     }
 
     /// The allocation on top of the given co-contraction level, balanced

@@ -4,14 +4,36 @@
 use super::MuscleProperties;
 
 /// Width of the Gaussian active force-length curve, exp(−(l̃−1)²/γ):
-/// γ = 0.5 (OpenSim Thelen2003Muscle KshapeActive, as in arm26; anatomy.md).
-pub const FORCE_LENGTH_SHAPE: f64 = 0.5;
-/// Passive force-length exponent k_PE = 4 and strain at F_max ε0 = 0.6
-/// (Thelen 2003, J Biomech Eng 125:70).
-pub const PASSIVE_SHAPE: f64 = 4.0;
-pub const PASSIVE_STRAIN_AT_MAX_FORCE: f64 = 0.6;
-/// e^k_PE − 1, so that f_PE reaches 1 at the strain ε0.
-const PASSIVE_NORMALIZER: f64 = 53.598_150_033_144_236;
+/// γ = 0.2, a width √γ = 0.45 inside MADYMO's 0.4–0.55 (anatomy.md), chosen
+/// so the flexors' isometric moment follows MoBL-ARMS 4.1's 24/44/72/89/57/40
+/// N·m at elbow 0/30/60/90/120/130° within 8 % (the earlier γ = 0.5 of
+/// Thelen 2003 gave 76/65 N·m at 120/130°).
+pub const FORCE_LENGTH_SHAPE: f64 = 0.2;
+/// Passive force-length curve: Thelen 2003's exponential toe
+/// (e^(k_PE·ε/ε0) − 1)/(e^k_PE − 1) (J Biomech Eng 125:70), continued as a
+/// straight line of the same slope above the strain [`PASSIVE_LINEAR_STRAIN`],
+/// as Millard et al. 2013's fibre curve is linear at high strain (J Biomech
+/// Eng 135:021005) (in MoBL its
+/// compliant tendon takes up part of the stretch, which this rigid tendon
+/// cannot). k_PE = 5 and ε0 = 0.64 (MoBL-ARMS 4.1's fibre strain at F_max,
+/// anatomy.md) shape the toe; the knee at strain 0.5 is fitted on this
+/// rigid-tendon geometry to MoBL's passive elbow moment at both shoulder
+/// postures of data/mobl_passive_elbow.csv: within 75 % of the tolerance
+/// max(0.3 N·m, 25 %) everywhere (tests/physics_muscle_curves.rs). The line
+/// reaches F_max at strain 0.75. Thelen's k_PE = 4, ε0 = 0.6 without the
+/// line gave 1.6–2× MoBL's forces.
+pub const PASSIVE_SHAPE: f64 = 5.0;
+/// ε0: the strain at which the exponential alone would reach F_max.
+pub const PASSIVE_EXPONENTIAL_STRAIN: f64 = 0.64;
+pub const PASSIVE_LINEAR_STRAIN: f64 = 0.5;
+/// e^k_PE − 1, so that the exponential reaches 1 at the strain ε0.
+const PASSIVE_NORMALIZER: f64 = 147.413_159_102_576_6;
+/// The exponential's value and slope at [`PASSIVE_LINEAR_STRAIN`]:
+/// (e^(k/ε0·0.5) − 1)/(e^k − 1) and (k/ε0)·e^(k/ε0·0.5)/(e^k − 1) (a test
+/// recomputes both).
+pub const PASSIVE_FORCE_AT_LINEAR_STRAIN: f64 = 0.330_446_627_790_286_94;
+pub const PASSIVE_SLOPE_AT_LINEAR_STRAIN: f64 = 2.634_611_583_567_118_7;
+
 /// Hill's curvature constant of the concentric force-velocity branch,
 /// a/F_max = 0.25 (Hill 1938; MADYMO and Thelen 2003 default).
 pub const HILL_CURVATURE: f64 = 0.25;
@@ -30,9 +52,12 @@ pub fn passive_force_length(normalized_fiber_length: f64) -> f64 {
     let strain = normalized_fiber_length - 1.0;
     if strain <= 0.0 {
         0.0
-    } else {
-        ((PASSIVE_SHAPE / PASSIVE_STRAIN_AT_MAX_FORCE) * strain).exp_m1()
+    } else if strain <= PASSIVE_LINEAR_STRAIN {
+        ((PASSIVE_SHAPE / PASSIVE_EXPONENTIAL_STRAIN) * strain).exp_m1()
             * (1.0 / PASSIVE_NORMALIZER)
+    } else {
+        PASSIVE_FORCE_AT_LINEAR_STRAIN
+            + PASSIVE_SLOPE_AT_LINEAR_STRAIN * (strain - PASSIVE_LINEAR_STRAIN)
     }
 }
 
@@ -154,10 +179,34 @@ mod tests {
     use super::*;
 
     #[test]
-    fn passive_normalizer_is_e_to_the_shape_minus_one() {
-        assert_eq!(PASSIVE_NORMALIZER, PASSIVE_SHAPE.exp() - 1.0);
-        let at_max = passive_force_length(1.0 + PASSIVE_STRAIN_AT_MAX_FORCE);
-        // (1 + ε0) − 1 is itself off by an ulp of 1: a few ulps of tolerance.
-        assert!((at_max - 1.0).abs() < 4e-15, "{at_max}");
+    fn passive_curve_constants_follow_from_its_shape() {
+        assert!((PASSIVE_NORMALIZER - PASSIVE_SHAPE.exp_m1()).abs() < 1e-12);
+        let rate = PASSIVE_SHAPE / PASSIVE_EXPONENTIAL_STRAIN;
+        let knee = (rate * PASSIVE_LINEAR_STRAIN).exp();
+        assert!((PASSIVE_FORCE_AT_LINEAR_STRAIN - (knee - 1.0) / PASSIVE_NORMALIZER).abs() < 1e-15);
+        assert!((PASSIVE_SLOPE_AT_LINEAR_STRAIN - rate * knee / PASSIVE_NORMALIZER).abs() < 1e-14);
+    }
+
+    #[test]
+    fn passive_curve_is_continuous_and_smooth_at_the_knee() {
+        let knee = 1.0 + PASSIVE_LINEAR_STRAIN;
+        let h = 1e-7;
+        let (below, at, above) = (
+            passive_force_length(knee - h),
+            passive_force_length(knee),
+            passive_force_length(knee + h),
+        );
+        assert!((above - below).abs() < 1e-6, "jump {below} → {above}");
+        let (slope_below, slope_above) = ((at - below) / h, (above - at) / h);
+        assert!(
+            (slope_below - slope_above).abs() < 1e-5 * slope_above,
+            "slope {slope_below} → {slope_above}"
+        );
+        // Where the exponential alone would be, the line stays below it.
+        let exponential = |strain: f64| {
+            (PASSIVE_SHAPE / PASSIVE_EXPONENTIAL_STRAIN * strain).exp_m1() / PASSIVE_NORMALIZER
+        };
+        assert!(passive_force_length(1.7) < exponential(0.7));
+        assert!((passive_force_length(1.3) - exponential(0.3)).abs() < 1e-15);
     }
 }

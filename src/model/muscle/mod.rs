@@ -6,11 +6,14 @@ pub mod path;
 mod path_coefficients;
 pub mod path_geometry;
 pub mod properties;
+mod shoulder_coefficients;
+pub mod shoulder_path;
 
 pub use hill::{muscle_force, tension_parts, MuscleForce, TensionParts};
 pub use path::{MusclePath, PathPoint, PathPolynomial, Pose};
 pub use path_geometry::PathGeometry;
-pub use properties::{muscles, MuscleProperties};
+pub use properties::{muscles, muscles_at_shoulder_flexion, MuscleProperties};
+pub use shoulder_path::ShoulderPath;
 
 /// Number of muscles in the model.
 pub const MUSCLE_COUNT: usize = 9;

@@ -181,6 +181,15 @@ impl MusclePath {
         }
     }
 
+    /// The same path, longer by `length_change` (m) at every pose: the
+    /// shoulder's share of a biarticular muscle's length.
+    pub fn lengthened(self, length_change: f64) -> Self {
+        MusclePath {
+            length_constant: self.length_constant + length_change,
+            ..self
+        }
+    }
+
     /// Length and moment arms at a pose.
     pub fn at_pose(&self, pose: &Pose) -> PathPoint {
         self.polynomial

@@ -8,6 +8,7 @@
 
 use super::path::MusclePath;
 use super::path_coefficients as fit;
+use super::shoulder_path::ShoulderPath;
 use super::{MuscleId, MUSCLE_COUNT};
 
 /// Maximum contraction velocity in optimal fibre lengths per second, the same
@@ -40,6 +41,9 @@ pub struct MuscleProperties {
     pub(super) normalized_velocity_per_path_velocity: f64,
     /// Muscle-tendon path over both joints.
     pub(super) path: MusclePath,
+    /// Moment arm about shoulder flexion at the arm's shoulder posture (m,
+    /// + = flexing): 0 for a muscle that does not cross the shoulder.
+    pub(super) shoulder_moment_arm: f64,
 }
 
 impl MuscleProperties {
@@ -68,6 +72,25 @@ impl MuscleProperties {
             normalized_length_per_path_length: 1.0 / (optimal_fiber_length * cos_pennation),
             normalized_velocity_per_path_velocity: 1.0 / (max_contraction_velocity * cos_pennation),
             path,
+            shoulder_moment_arm: 0.0,
+        }
+    }
+
+    /// The muscle of the table (upper arm hanging, shoulder moment arm not
+    /// yet set) with the upper arm flexed by `shoulder_flexion` (rad): a
+    /// muscle crossing the shoulder gets its path length change and shoulder
+    /// moment arm there ([`ShoulderPath`]); others are unchanged. Private, as
+    /// applied twice it would add the length change twice.
+    fn at_shoulder_flexion(self, shoulder_flexion: f64) -> Self {
+        match ShoulderPath::of(self.id) {
+            Some(shoulder) => MuscleProperties {
+                path: self
+                    .path
+                    .lengthened(shoulder.length_change(shoulder_flexion)),
+                shoulder_moment_arm: shoulder.moment_arm(shoulder_flexion),
+                ..self
+            },
+            None => self,
         }
     }
 
@@ -103,6 +126,12 @@ impl MuscleProperties {
     /// Muscle-tendon path over both joints.
     pub fn path(&self) -> &MusclePath {
         &self.path
+    }
+
+    /// Moment arm about shoulder flexion (m, + = flexing) at the shoulder
+    /// posture the muscle was built for.
+    pub fn shoulder_moment_arm(&self) -> f64 {
+        self.shoulder_moment_arm
     }
 }
 
@@ -179,8 +208,19 @@ const TABLE: [Row; MUSCLE_COUNT] = [
     (MuscleId::SUP, 379.6, 0.0330, 0.0280, 0.0, 0.0641, fit::SUP),
 ];
 
-/// The nine muscles' properties, in [`MuscleId::ALL`] order.
+/// The nine muscles' properties with the upper arm flexed by
+/// `shoulder_flexion` (rad), in [`MuscleId::ALL`] order.
+pub fn muscles_at_shoulder_flexion(shoulder_flexion: f64) -> [MuscleProperties; MUSCLE_COUNT] {
+    table_muscles().map(|m| m.at_shoulder_flexion(shoulder_flexion))
+}
+
+/// The nine muscles' properties, upper arm hanging, in [`MuscleId::ALL`] order.
 pub fn muscles() -> [MuscleProperties; MUSCLE_COUNT] {
+    muscles_at_shoulder_flexion(0.0)
+}
+
+/// The muscles of the table, before the shoulder posture is applied.
+fn table_muscles() -> [MuscleProperties; MUSCLE_COUNT] {
     TABLE.map(
         |(id, f_max, l_opt, l_slack, pennation_deg, l_ref, coefficients)| {
             MuscleProperties::new(

@@ -1,0 +1,252 @@
+//! The muscles' strength and passive curves and the shoulder's share of the
+//! biarticular paths against MoBL-ARMS 4.1 (issue 11, point 2 and 3): the
+//! data of `data/` (copied from the project's reference set, sources in
+//! anatomy.md), each within its stated tolerance.
+
+use std::f64::consts::FRAC_PI_2;
+
+mod common;
+
+use common::DataTable;
+
+use activearm::model::muscle::{
+    muscle_force, muscles, muscles_at_shoulder_flexion, MuscleId, MuscleProperties,
+};
+
+/// Isometric moment (N·m) about the elbow (or forearm) axis of the muscles
+/// whose moment arm has the given sign, at full activation, passive included.
+fn isometric(set: &[MuscleProperties; 9], elbow: f64, about_elbow: bool, sign: f64) -> f64 {
+    set.iter()
+        .map(|m| {
+            let at = m.path().at(elbow, 0.0);
+            let arm = if about_elbow {
+                at.elbow_moment_arm
+            } else {
+                at.forearm_moment_arm
+            };
+            if arm * sign > 0.0 {
+                muscle_force(m, 1.0, at.length, 0.0, 1.0).tension * arm
+            } else {
+                0.0
+            }
+        })
+        .sum()
+}
+
+#[test]
+fn flexion_strength_peaks_near_90_degrees_within_the_literature_range() {
+    let set = muscles();
+    let angles: Vec<f64> = (0..=140).map(|d| (d as f64).to_radians()).collect();
+    let moments: Vec<f64> = angles
+        .iter()
+        .map(|&a| isometric(&set, a, true, 1.0))
+        .collect();
+    let (peak_index, peak) =
+        moments.iter().enumerate().fold(
+            (0, 0.0),
+            |best, (i, &m)| if m > best.1 { (i, m) } else { best },
+        );
+    let peak_angle = angles[peak_index].to_degrees();
+    // Adult men: 60–90 N·m (anatomy.md [lit]); MoBL: 89 N·m at 90°.
+    assert!(
+        (60.0..=90.0).contains(&peak),
+        "peak flexion moment {peak} N·m"
+    );
+    assert!(
+        (75.0..=105.0).contains(&peak_angle),
+        "peak at {peak_angle}°"
+    );
+    assert!(
+        moments[0] < 0.5 * peak,
+        "weaker when extended: {}",
+        moments[0]
+    );
+}
+
+#[test]
+fn strength_follows_mobl() {
+    let set = muscles();
+    // MoBL's flexor moment at elbow 0/30/60/90/120/130° (anatomy.md): the
+    // issue asks 15 %; the fit gives ≤ 8 %, held here to 10 %.
+    for (degrees, mobl) in [
+        (0.0, 24.0),
+        (30.0, 44.0),
+        (60.0, 72.0),
+        (90.0, 89.0),
+        (120.0, 57.0),
+        (130.0, 40.0),
+    ] {
+        let flexion = isometric(&set, f64::to_radians(degrees), true, 1.0);
+        assert!(
+            (flexion / mobl - 1.0).abs() <= 0.10,
+            "flexion at {degrees}°: {flexion:.1} N·m against MoBL's {mobl}"
+        );
+    }
+    // Extension ≈ 40, pronation ≈ 7, supination ≈ 15 N·m at 90°: 20 %.
+    let extension = -isometric(&set, FRAC_PI_2, true, -1.0);
+    let pronation = isometric(&set, FRAC_PI_2, false, 1.0);
+    let supination = -isometric(&set, FRAC_PI_2, false, -1.0);
+    for (name, value, mobl) in [
+        ("extension", extension, 40.0),
+        ("pronation", pronation, 7.0),
+        ("supination", supination, 15.0),
+    ] {
+        assert!(
+            (value / mobl - 1.0).abs() <= 0.2,
+            "{name}: {value:.1} N·m against MoBL's {mobl}"
+        );
+    }
+}
+
+#[test]
+fn passive_elbow_moment_follows_mobl_at_both_shoulder_postures() {
+    let table = DataTable::read("mobl_passive_elbow.csv");
+    let rows = &table.rows;
+    let (elbow, shoulder, moment) = (
+        table.column("elbow_deg"),
+        table.column("shoulder_elv_deg"),
+        table.column("passive_moment_Nm"),
+    );
+    let mut postures = std::collections::BTreeSet::new();
+    for row in rows {
+        let set = muscles_at_shoulder_flexion(row[shoulder].to_radians());
+        let model: f64 = set
+            .iter()
+            .map(|m| {
+                let at = m.path().at(row[elbow].to_radians(), 0.0);
+                muscle_force(m, 0.0, at.length, 0.0, 1.0).tension * at.elbow_moment_arm
+            })
+            .sum();
+        let tolerance = (0.25 * row[moment].abs()).max(0.3);
+        assert!(
+            (model - row[moment]).abs() <= tolerance,
+            "elbow {}°, shoulder {}°: {model:.3} N·m against MoBL's {:.3}",
+            row[elbow],
+            row[shoulder],
+            row[moment]
+        );
+        postures.insert(row[shoulder] as i64);
+    }
+    assert_eq!(postures.into_iter().collect::<Vec<_>>(), [0, 90]);
+}
+
+#[test]
+fn the_shoulder_lengthens_the_biarticular_muscles_as_in_mobl() {
+    let table = DataTable::read("mobl_shoulder_biarticular.csv");
+    let rows = &table.rows;
+    let (shoulder, plane, elbow) = (
+        table.column("shoulder_elv_deg"),
+        table.column("elv_angle_deg"),
+        table.column("elbow_deg"),
+    );
+    let hanging = muscles();
+    // Length change within 0.1 mm for the biceps heads, 1.2 mm for TRIlong
+    // (its wrap jumps are smoothed); the others do not cross the shoulder.
+    let cases = [
+        (MuscleId::BIClong, 1e-4),
+        (MuscleId::BICshort, 1e-4),
+        (MuscleId::TRIlong, 1.2e-3),
+    ];
+    let mut checked = 0;
+    for row in rows
+        .iter()
+        .filter(|r| r[plane] == 90.0 && r[shoulder] <= 90.0)
+    {
+        let (q, e) = (row[shoulder].to_radians(), row[elbow].to_radians());
+        let raised = muscles_at_shoulder_flexion(q);
+        let base = rows
+            .iter()
+            .find(|r| r[plane] == 90.0 && r[shoulder] == 0.0 && r[elbow] == row[elbow])
+            .unwrap();
+        for (id, tolerance) in cases {
+            let name = format!("{}_length_m", id.name());
+            let mobl = row[table.column(&name)] - base[table.column(&name)];
+            let model = raised[id.index()].path().at(e, 0.0).length
+                - hanging[id.index()].path().at(e, 0.0).length;
+            assert!(
+                (model - mobl).abs() <= tolerance,
+                "{id:?} at shoulder {}°, elbow {}°: {model:.5} m against {mobl:.5}",
+                row[shoulder],
+                row[elbow]
+            );
+            checked += 1;
+        }
+        // The other muscles' paths do not change.
+        for m in MuscleId::ALL
+            .iter()
+            .filter(|m| !cases.iter().any(|(id, _)| id == *m))
+        {
+            assert_eq!(
+                raised[m.index()].path().at(e, 0.0),
+                hanging[m.index()].path().at(e, 0.0)
+            );
+            assert_eq!(raised[m.index()].shoulder_moment_arm(), 0.0);
+        }
+    }
+    assert_eq!(checked, 3 * 10 * 14);
+}
+
+#[test]
+fn the_shoulder_moment_arm_is_minus_the_length_gradient() {
+    let h = 1e-6;
+    // Inside the fitted 0–π/2 and on the straight continuation outside it
+    // (across both of its ends too, where the path is C¹: the central
+    // difference is then off by O(h)).
+    for q in [-2.0, -h, 0.0, 0.3, 0.8, 1.2, FRAC_PI_2, FRAC_PI_2 + h, 2.5] {
+        let (below, at, above) = (
+            muscles_at_shoulder_flexion(q - h),
+            muscles_at_shoulder_flexion(q),
+            muscles_at_shoulder_flexion(q + h),
+        );
+        for m in MuscleId::ALL {
+            let length = |set: &[MuscleProperties; 9]| set[m.index()].path().at(1.0, 0.3).length;
+            let gradient = (length(&above) - length(&below)) / (2.0 * h);
+            let arm = at[m.index()].shoulder_moment_arm();
+            assert!(
+                (arm + gradient).abs() < 1e-7,
+                "{m:?} at {q}: arm {arm} against −dl/dq {}",
+                -gradient
+            );
+        }
+    }
+    // The biceps heads flex the shoulder when it hangs (MoBL: +7.7 and
+    // +13.9 mm), TRIlong extends it (−15.9 mm): signs, and size within 2 mm
+    // (TRIlong's fit follows its lengths, whose wrap jumps its moment-arm
+    // column does not show: −17.7 mm).
+    let hanging = muscles_at_shoulder_flexion(0.0);
+    for (id, mobl) in [
+        (MuscleId::BIClong, 7.7e-3),
+        (MuscleId::BICshort, 13.9e-3),
+        (MuscleId::TRIlong, -15.9e-3),
+    ] {
+        let arm = hanging[id.index()].shoulder_moment_arm();
+        assert!((arm - mobl).abs() < 2e-3, "{id:?}: {arm}");
+    }
+}
+
+#[test]
+fn outside_the_fitted_range_the_shoulder_paths_stay_physical() {
+    // shoulder.flexion accepts −π…π; MoBL's fit covers 0–π/2. Beyond, each
+    // length changes at the end's moment arm: no quartic run-away, every
+    // fibre still beyond its tendon slack, so the muscles keep their force.
+    let hanging = muscles();
+    for q in [
+        -std::f64::consts::PI,
+        -FRAC_PI_2,
+        3.0 * FRAC_PI_2 / 2.0,
+        std::f64::consts::PI,
+    ] {
+        let set = muscles_at_shoulder_flexion(q);
+        for m in MuscleId::ALL {
+            let length = set[m.index()].path().at(1.0, 0.0).length;
+            let change = length - hanging[m.index()].path().at(1.0, 0.0).length;
+            assert!(change.abs() < 0.1, "{m:?} at {q}: {change} m");
+            assert!(
+                length
+                    > set[m.index()].tendon_slack_length()
+                        + 0.3 * set[m.index()].optimal_fiber_length(),
+                "{m:?} at {q}: slack"
+            );
+        }
+    }
+}
