@@ -30,9 +30,23 @@ echo "== pytest"
 # Robustness (issue 5): the 64-instance stress test in release mode, a
 # bounded fuzz run of both targets (longer: bash scripts/fuzz.sh 600), and
 # the FMU under valgrind (all fmpy robustness tests: scripts/valgrind.sh --full).
+# Valgrind (single-threaded, the longest step, on its own unzipped copy of the
+# packaged FMU) runs in the background beside the stress test and the fuzz
+# run; its output follows theirs, and its failure fails the suite.
+echo "== valgrind (started in the background; its output follows the fuzz run)"
+valgrind_log=$(mktemp)
+bash scripts/valgrind.sh >"$valgrind_log" 2>&1 &
+valgrind_pid=$!
+trap 'kill "$valgrind_pid" 2>/dev/null || true; rm -f "$valgrind_log"' EXIT
 echo "== stress (release)"
 cargo test --release -q --test robustness_stress -- --include-ignored --nocapture
 echo "== fuzz"
 bash scripts/fuzz.sh "${FUZZ_SECONDS:-15}"
-echo "== valgrind"
-bash scripts/valgrind.sh
+echo "== valgrind (waiting for it)"
+valgrind_status=0
+wait "$valgrind_pid" || valgrind_status=$?
+cat "$valgrind_log"
+if ((valgrind_status != 0)); then
+    echo "valgrind: failed (exit $valgrind_status)" >&2
+    exit "$valgrind_status"
+fi

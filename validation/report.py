@@ -440,12 +440,15 @@ def main(argv=None):
              "feedback were retuned on the worst case over them, every condition of the issue's "
              "list: the fast flexion from 0.05–0.5 rad × payload 0/0.5 kg × shoulder 0/0.5 rad, "
              "the steps, drops, sines and impedance steps with those payloads and shoulder "
-             "angles; and the stability grid, on which its gain adaptation was designed. "
+             "angles; the stability grid, on which its gain adaptation was designed; and, "
+             "since its elbow kd was chosen (0.035) after the muscles got MoBL's strength and "
+             "passive curves, the relaxed impedance step with 0.25 kg and shoulder 0.25 rad "
+             "and the braking. "
              "**Out of sample (validation)** is everything else: the conditions added after "
              "that retuning and before the model was run on them (starts 0.15–0.45 rad, "
-             "0.25 kg, shoulder 0.25 rad, co-contraction with payload), braking, the two-DOF "
-             "tracking, other postures and loads at rest, and a mode's scenarios it was not "
-             "tuned on. Each scenario file says which of its conditions is "
+             "0.25 kg, shoulder 0.25 rad, co-contraction with payload), the paper modes' "
+             "braking, the two-DOF tracking, other postures and loads at rest, and a mode's "
+             "scenarios it was not tuned on. Each scenario file says which of its conditions is "
              "which (`sample` of its variants, per mode where it differs).", "",
              md_table(*counts(all_rows, modes, modes_config)), ""]
     for sample in runner.SAMPLES:
