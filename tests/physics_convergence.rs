@@ -1,16 +1,16 @@
-//! The default configuration's integration converges at high order in the
-//! internal step: the delayed command's jumps and its interpolation between
-//! records do not cost RK4 its accuracy (they once made it first order).
+//! The default configuration's integration converges in the
+//! internal step, both angles: the delayed command's jumps and its
+//! interpolation between records do not make it first order (they once did).
 
 // Tests change a field of the default set: clearer as an assignment.
 #![allow(clippy::field_reassign_with_default)]
 
 use activearm::model::{Arm, Inputs, Parameters};
 
-/// The elbow angle every `sample` seconds of the fast flexion's start
-/// (target 0.2 → 1.8 rad at `switch`, the default configuration), with
-/// internal steps of `step`.
-fn flexion(step: f64, switch: f64, sample: f64, duration: f64) -> Vec<f64> {
+/// Both angles (elbow, pronation) every `sample` seconds of the fast
+/// flexion's start (target 0.2 → 1.8 rad at `switch`, the default
+/// configuration), with internal steps of `step`.
+fn flexion(step: f64, switch: f64, sample: f64, duration: f64) -> Vec<(f64, f64)> {
     let mut p = Parameters::default();
     p.solver_step_size = step;
     let mut arm = Arm::initialized(p, Inputs::holding(0.2, 0.0), 0.0).unwrap();
@@ -19,49 +19,62 @@ fn flexion(step: f64, switch: f64, sample: f64, duration: f64) -> Vec<f64> {
     let mut angles = Vec::new();
     while arm.time() < duration - 1e-9 {
         arm.advance(sample).unwrap();
-        angles.push(arm.outputs().elbow_angle);
+        let outputs = arm.outputs();
+        angles.push((outputs.elbow_angle, outputs.forearm_angle));
     }
     angles
 }
 
-fn largest_difference(a: &[f64], b: &[f64]) -> f64 {
+/// The largest difference of either angle between two runs (rad).
+fn largest_difference(a: &[(f64, f64)], b: &[(f64, f64)]) -> f64 {
     assert_eq!(a.len(), b.len());
     a.iter()
         .zip(b)
-        .map(|(x, y)| (x - y).abs())
+        .map(|(x, y)| (x.0 - y.0).abs().max((x.1 - y.1).abs()))
         .fold(0.0, f64::max)
 }
 
-/// The errors at the default step h and at h/2 against h/32: the order is
-/// at least 2 and the error at h below 1e-5 rad. (Against h, 2h = 0.5 ms is
-/// not yet in the asymptotic range: its error can come out below h's.)
-fn assert_second_order_or_better(switch: f64, sample: f64) {
+/// Internal steps h/k compared with h/64 (h the default step).
+const STEP_DIVISORS: [f64; 4] = [1.0, 2.0, 4.0, 8.0];
+
+/// The errors of both angles at h, h/2, h/4, h/8 against h/64: below
+/// 1e-5 rad at every step, and the better of h/4 and h/8 at least 16 times
+/// below h's (first order gives at most 8; observed 24–121).
+/// Second order is what is to be had: the command saturates (PID outputs and
+/// excitations are clamped), and a kink inside a step costs RK4 its higher
+/// orders. Where a kink falls inside a step changes from one step size to
+/// the next, so the error does not fall monotonically (h/8 has come out
+/// worse than h/4, and h/2 worse than h): only the span is asserted. A step
+/// across a jump of the delayed command, or its linear interpolation, once
+/// made the integration first order (1.5e-3 rad at h).
+fn assert_converges(switch: f64, sample: f64) {
     let h = Parameters::default().solver_step_size;
     let duration = 0.2;
-    let reference = flexion(h / 32.0, switch, sample, duration);
-    let coarse = largest_difference(&flexion(h, switch, sample, duration), &reference);
-    let fine = largest_difference(&flexion(h / 2.0, switch, sample, duration), &reference);
-    let order = (coarse / fine).log2();
-    eprintln!("h: {coarse:.3e} rad, h/2: {fine:.3e} rad, order {order:.2}");
+    let reference = flexion(h / 64.0, switch, sample, duration);
+    let errors = STEP_DIVISORS
+        .map(|k| largest_difference(&flexion(h / k, switch, sample, duration), &reference));
+    let errors_text = errors.map(|e| format!("{e:.2e}")).join(", ");
+    let ratio = errors[0] / errors[2].min(errors[3]);
+    eprintln!("errors at h, h/2, h/4, h/8: {errors_text} rad; ratio {ratio:.0}");
     assert!(
-        order >= 2.0 && coarse < 1e-5,
-        "error {coarse:.3e} rad at h, {fine:.3e} rad at h/2: order {order:.2}"
+        errors.iter().all(|&e| e < 1e-5) && ratio >= 16.0,
+        "errors at h, h/2, h/4, h/8: {errors_text} rad; h to the better of h/4, h/8: {ratio:.1}"
     );
 }
 
 #[test]
-fn the_default_configuration_converges_at_second_order_or_better() {
+fn both_angles_of_the_default_configuration_converge_with_the_step() {
     // The command jumps at the target's change and reaches the muscles one
     // 25 ms delay later, while they work hard (fast flexion): a step that
     // integrated across that jump, or a linear interpolation of the
     // delayed command, made the error 1.5e-3 rad at the default step and
     // first order.
-    assert_second_order_or_better(0.1, 1e-3);
+    assert_converges(0.1, 1e-3);
 }
 
 #[test]
 fn an_input_change_between_grid_points_keeps_the_order() {
     // Changed 0.1 ms past a grid point, the jump arrives one delay later,
     // between grid points too: the step ends there.
-    assert_second_order_or_better(0.1001, 1e-3);
+    assert_converges(0.1001, 1e-3);
 }

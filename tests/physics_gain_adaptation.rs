@@ -75,37 +75,38 @@ fn cocontraction_takes_only_the_room_the_task_leaves() {
 
 #[test]
 fn adapt_gains_scales_each_joint_where_one_factor_for_both_cannot_stabilise() {
-    // Upper arm raised 90°, elbow nearly straight (forearm reaching forward)
-    // with 1 kg behind a 25 ms delay: the given gains grow; the search finds
+    // Upper arm raised 90° (forearm reaching forward and up at elbow 0.7)
+    // with 2 kg behind a 25 ms delay: the given gains grow; the search finds
     // factors that differ between the joints and a loop that decays.
     let mut p = Parameters::default();
     p.neural_delay = 0.025;
     p.shoulder_flexion = std::f64::consts::FRAC_PI_2;
-    p.hand_payload_mass = 1.0;
-    p.elbow_angle_start = 0.2;
-    let arm = Arm::initialized(p.clone(), Inputs::holding(0.2, 0.0), 0.0).unwrap();
+    p.hand_payload_mass = 2.0;
+    p.elbow_angle_start = 0.7;
+    let arm = Arm::initialized(p.clone(), Inputs::holding(0.7, 0.0), 0.0).unwrap();
     let scale = arm.feedback_scale();
     assert!(scale.given_growth_rate > 0.0, "{scale:?}");
     assert!(scale.growth_rate < -1.0, "{scale:?}");
     assert_ne!(scale.elbow, scale.forearm, "{scale:?}");
     // Without adaptation the gains stay as given, and grow.
     p.controller_adapt_gains = false;
-    let given = Arm::initialized(p, Inputs::holding(0.2, 0.0), 0.0).unwrap();
+    let given = Arm::initialized(p, Inputs::holding(0.7, 0.0), 0.0).unwrap();
     assert!(given.feedback_scale().is_given());
     assert!(given.feedback_scale().growth_rate > 0.0);
 }
 
 #[test]
 fn a_hold_that_decays_slowly_is_warned_about_naming_the_gains() {
-    // The same reach with 1 kg behind a 50 ms delay: the best factors
-    // decay, but slower than the 1 1/s asked, and the initialization says so.
+    // Upper arm hanging, elbow nearly straight, forearm supinated 1 rad,
+    // behind a 50 ms delay: the best factors decay, but slower than the
+    // 1 1/s asked, and the initialization says so.
     let fmu = Fmu::new();
     for (name, value) in [
         ("elbow.angle_start", 0.2),
-        ("shoulder.flexion", std::f64::consts::FRAC_PI_2),
-        ("hand.payload_mass", 1.0),
+        ("forearm.angle_start", -1.0),
         ("neural_delay", 0.05),
         ("elbow.target", 0.2),
+        ("forearm.target", -1.0),
     ] {
         assert_eq!(fmu.set_real(name, value), fmi2Status::fmi2OK, "{name}");
     }

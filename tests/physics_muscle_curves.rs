@@ -1,7 +1,7 @@
 //! The muscles' strength and passive curves and the shoulder's share of the
 //! biarticular paths against MoBL-ARMS 4.1 (issue 11, point 2 and 3): the
 //! data of `data/` (copied from the project's reference set, sources in
-//! anatomy.md), each within its stated tolerance.
+//! data/anatomy.md), each within its stated tolerance.
 
 use std::f64::consts::FRAC_PI_2;
 
@@ -47,7 +47,7 @@ fn flexion_strength_peaks_near_90_degrees_within_the_literature_range() {
             |best, (i, &m)| if m > best.1 { (i, m) } else { best },
         );
     let peak_angle = angles[peak_index].to_degrees();
-    // Adult men: 60–90 N·m (anatomy.md [lit]); MoBL: 89 N·m at 90°.
+    // Adult men: 60–90 N·m (data/anatomy.md [lit]); MoBL: 89 N·m at 90°.
     assert!(
         (60.0..=90.0).contains(&peak),
         "peak flexion moment {peak} N·m"
@@ -66,7 +66,7 @@ fn flexion_strength_peaks_near_90_degrees_within_the_literature_range() {
 #[test]
 fn strength_follows_mobl() {
     let set = muscles();
-    // MoBL's flexor moment at elbow 0/30/60/90/120/130° (anatomy.md): the
+    // MoBL's flexor moment at elbow 0/30/60/90/120/130° (data/anatomy.md): the
     // issue asks 15 %; the fit gives ≤ 8 %, held here to 10 %.
     for (degrees, mobl) in [
         (0.0, 24.0),

@@ -73,9 +73,10 @@ fn assert_geometry_matches(set: &[MuscleProperties; 9]) {
 #[test]
 fn all_paths_at_once_equal_each_muscles_own_path() {
     // The hot path evaluates the nine paths together, each shared polynomial
-    // once: the biceps heads share one fit, TRIlat and TRImed another.
+    // once: the biceps heads share one fit, the three triceps heads another
+    // (MoBL gives each pair the same moment arms).
     let set = muscles();
-    assert_eq!(PathGeometry::new(&set).polynomial_count(), 7);
+    assert_eq!(PathGeometry::new(&set).polynomial_count(), 6);
     assert_geometry_matches(&set);
     // Nine distinct polynomials (the wide evaluation) match too.
     let mut distinct = set;
@@ -106,7 +107,7 @@ fn all_paths_at_once_equal_each_muscles_own_path() {
 
 #[test]
 fn path_lengths_match_mobl_at_the_reference_pose() {
-    // MoBL-ARMS 4.1 lengths at elbow 90°, pronation 0 (anatomy.md), in mm.
+    // MoBL-ARMS 4.1 lengths at elbow 90°, pronation 0 (data/anatomy.md), in mm.
     let mobl = [387.2, 306.1, 312.2, 201.2, 188.8, 122.4, 262.2, 140.8, 64.1];
     for (muscle, length_mm) in muscles().iter().zip(mobl) {
         let length = muscle.path().at(FRAC_PI_2, 0.0).length;
@@ -118,54 +119,119 @@ fn path_lengths_match_mobl_at_the_reference_pose() {
     }
 }
 
-/// Rows of a MoBL moment-arm table: (angle in rad, [elbow arms; 9], [pronation arms; 9]) in m.
-fn mobl_table(file: &str) -> Vec<(f64, Vec<f64>, Vec<f64>)> {
-    let table = DataTable::read(file);
-    let columns = |suffix: &str| -> Vec<usize> {
-        MuscleId::ALL
-            .iter()
-            .map(|m| table.column(&format!("{}_{suffix}", m.name())))
-            .collect()
-    };
-    let (elbow_columns, prosup_columns) = (columns("r_elbow_mm"), columns("r_prosup_mm"));
+/// A pose (elbow, pronation) and each muscle's (elbow, pronation) arm there.
+type GridPose = ((f64, f64), Vec<(f64, f64)>);
+
+/// MoBL's moment arms at one grid pose: (elbow, pronation) in rad, each
+/// muscle's (elbow, pronation) arm in m. The pronation arm is −dl/dθ where
+/// MoBL's computeMomentArm disagrees with its own lengths (BIC, PT:
+/// data/README.md).
+fn mobl_grid() -> Vec<GridPose> {
+    let table = DataTable::read("mobl_grid_elbow_prosup.csv");
+    let (elbow, pronation) = (table.column("elbow_deg"), table.column("pro_sup_deg"));
+    let columns: Vec<(usize, usize)> = MuscleId::ALL
+        .iter()
+        .map(|m| {
+            let name = m.name();
+            let pronation_column = match m {
+                MuscleId::BIClong | MuscleId::BICshort | MuscleId::PT => {
+                    format!("{name}_ma_prosup_negdLdq_m")
+                }
+                _ => format!("{name}_ma_prosup_m"),
+            };
+            (
+                table.column(&format!("{name}_ma_elbow_m")),
+                table.column(&pronation_column),
+            )
+        })
+        .collect();
     table
         .rows
         .iter()
         .map(|cells| {
             (
-                cells[0].to_radians(),
-                elbow_columns.iter().map(|&c| cells[c] / 1000.0).collect(),
-                prosup_columns.iter().map(|&c| cells[c] / 1000.0).collect(),
+                (cells[elbow].to_radians(), cells[pronation].to_radians()),
+                columns.iter().map(|&(e, p)| (cells[e], cells[p])).collect(),
             )
         })
+        .filter(|((_, forearm), _)| forearm.abs() <= PRONATION_RANGE.1 + 1e-9)
         .collect()
 }
 
+/// Each muscle's limits on the fit's moment-arm error over the grid (mm):
+/// (elbow RMS, elbow worst, pronation RMS, pronation worst), the fit's own
+/// figures (path_coefficients.rs) rounded up by at most 0.1 mm, so a worse
+/// fit fails; all within issue 11's 1 mm RMS and 3 mm worst.
+const MOMENT_ARM_LIMITS_MM: [(MuscleId, [f64; 4]); 9] = [
+    (MuscleId::BIClong, [0.6, 2.3, 0.4, 1.0]),
+    (MuscleId::BICshort, [0.6, 2.3, 0.4, 1.0]),
+    (MuscleId::TRIlong, [0.2, 0.6, 0.0, 0.0]),
+    (MuscleId::TRIlat, [0.2, 0.6, 0.0, 0.0]),
+    (MuscleId::TRImed, [0.2, 0.6, 0.0, 0.0]),
+    (MuscleId::BRA, [0.5, 1.0, 0.0, 0.0]),
+    (MuscleId::BRD, [0.9, 2.9, 0.4, 0.9]),
+    (MuscleId::PT, [0.2, 0.4, 0.2, 0.6]),
+    (MuscleId::SUP, [0.0, 0.0, 0.3, 0.5]),
+];
+
 #[test]
-fn moment_arms_follow_the_mobl_tables() {
+fn moment_arms_follow_mobl_on_the_whole_grid() {
     let set = muscles();
-    let check = |muscle: &MuscleProperties, pose: (f64, f64), expected: (f64, f64)| {
-        let at = muscle.path().at(pose.0, pose.1);
-        // The fit's RMSE is below 1 mm; the smooth fit deliberately does not
-        // follow MoBL's wrapping kinks (BRD near 10–15°, TRI near 70–80°,
-        // anatomy.md), where single points differ by up to 4 mm.
-        assert!(
-            (at.elbow_moment_arm - expected.0).abs() < 4e-3
-                && (at.forearm_moment_arm - expected.1).abs() < 4e-3,
-            "{:?} at {pose:?}: model ({}, {}) vs MoBL {expected:?}",
-            muscle.id(),
-            at.elbow_moment_arm,
-            at.forearm_moment_arm
-        );
-    };
-    for (elbow, r_elbow, r_prosup) in mobl_table("momentarms_mobl_elbow.csv") {
-        for (k, muscle) in set.iter().enumerate() {
-            check(muscle, (elbow, 0.0), (r_elbow[k], r_prosup[k]));
+    let grid = mobl_grid();
+    assert_eq!(
+        grid.len(),
+        27 * 33,
+        "elbow 0–130° × pronation ±80° in 5° steps"
+    );
+    for (id, limits) in MOMENT_ARM_LIMITS_MM {
+        assert!(limits[0] <= 1.0 && limits[2] <= 1.0 && limits[1] <= 3.0 && limits[3] <= 3.0);
+        let muscle = &set[id.index()];
+        let errors: Vec<(f64, f64)> = grid
+            .iter()
+            .map(|&((elbow, forearm), ref mobl)| {
+                let at = muscle.path().at(elbow, forearm);
+                let (r_elbow, r_pronation) = mobl[id.index()];
+                (
+                    1000.0 * (at.elbow_moment_arm - r_elbow),
+                    1000.0 * (at.forearm_moment_arm - r_pronation),
+                )
+            })
+            .collect();
+        let rms = |f: fn(&(f64, f64)) -> f64| {
+            (errors.iter().map(|e| f(e).powi(2)).sum::<f64>() / errors.len() as f64).sqrt()
+        };
+        let worst =
+            |f: fn(&(f64, f64)) -> f64| errors.iter().map(|e| f(e).abs()).fold(0.0, f64::max);
+        let figures = [rms(|e| e.0), worst(|e| e.0), rms(|e| e.1), worst(|e| e.1)];
+        for (figure, limit) in figures.iter().zip(limits) {
+            // A DOF the muscle does not cross has an exact zero (limit 0).
+            assert!(
+                *figure <= limit + 1e-12,
+                "{id:?}: (elbow RMS, worst, pronation RMS, worst) {figures:.3?} mm, limits {limits:?}"
+            );
         }
     }
-    for (forearm, r_elbow, r_prosup) in mobl_table("momentarms_mobl_prosup.csv") {
-        for (k, muscle) in set.iter().enumerate() {
-            check(muscle, (FRAC_PI_2, forearm), (r_elbow[k], r_prosup[k]));
+}
+
+#[test]
+fn no_moment_arm_has_a_sign_mobl_does_not_have() {
+    // Opposite signs count where either arm exceeds 0.5 mm: smaller ones are
+    // MoBL's own zero crossings (the biceps' pronation arm near full
+    // supination at high flexion), within the fit's error.
+    let set = muscles();
+    for ((elbow, forearm), mobl) in mobl_grid() {
+        for (muscle, (r_elbow, r_pronation)) in set.iter().zip(mobl) {
+            let at = muscle.path().at(elbow, forearm);
+            for (model, data) in [
+                (at.elbow_moment_arm, r_elbow),
+                (at.forearm_moment_arm, r_pronation),
+            ] {
+                assert!(
+                    model * data >= 0.0 || model.abs().max(data.abs()) <= 5e-4,
+                    "{:?} at ({elbow:.3}, {forearm:.3}): model {model} vs MoBL {data}",
+                    muscle.id()
+                );
+            }
         }
     }
 }
@@ -193,7 +259,7 @@ fn muscle_roles_match_the_anatomy() {
         let tri = arms(MuscleId::TRIlat, elbow, forearm);
         assert!(tri.0 < 0.0 && tri.1 == 0.0, "TRI only extends: {tri:?}");
     }
-    // BRD pronates a supinated forearm and supinates a pronated one (anatomy.md).
+    // BRD pronates a supinated forearm and supinates a pronated one (data/anatomy.md).
     assert!(arms(MuscleId::BRD, FRAC_PI_2, -1.0).1 > 0.0);
     assert!(arms(MuscleId::BRD, FRAC_PI_2, 1.0).1 < 0.0);
     // The controller's role table agrees with the moment arms' signs at 90°/0.

@@ -14,6 +14,7 @@ use std::sync::OnceLock;
 use activearm::fmi::fmu_state;
 use activearm::fmi::state_machine::{self as sm, MachineState};
 use activearm::fmi::*;
+use activearm::model::joint::{ELBOW_RANGE, PRONATION_RANGE};
 use activearm::variables::{self, Causality, Kind, Variable};
 use fmi_common::*;
 
@@ -137,9 +138,9 @@ fn target_outside_the_range_of_motion_is_clamped_with_a_warning() {
         // A warning is not an error: stepping goes on.
         fmu.run(START, 300);
         let (low, high) = if name == "elbow.target" {
-            (0.0, 2.5)
+            ELBOW_RANGE
         } else {
-            (-1.4, 1.4)
+            PRONATION_RANGE
         };
         let angle = fmu.get_real(output);
         assert!(

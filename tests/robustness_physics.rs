@@ -192,7 +192,7 @@ fn joints_driven_into_their_end_stops() {
 
 #[test]
 fn twenty_kilogram_hand_load() {
-    for (start, target) in [(0.2, 1.5), (1.5, 1.5), (2.4, 0.0)] {
+    for (start, target) in [(0.2, 1.5), (1.5, 1.5), (2.2, 0.0)] {
         run(
             &[("hand.payload_mass", 20.0), ("elbow.angle_start", start)],
             &[("elbow.target", target)],

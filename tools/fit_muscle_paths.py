@@ -1,16 +1,24 @@
-"""Fit each muscle's path length l(θe, θp) to the MoBL-ARMS moment arms.
+"""Fit each muscle's path length l(θe, θp) to MoBL-ARMS 4.1 on the whole
+elbow × pronation grid (data/mobl_grid_elbow_prosup.csv: elbow 0–130°,
+pronation −90…+90°, 5° steps, shoulder 0).
 
 The muscle-tendon length is a polynomial in the two joint angles,
 
     l(θe, θp) = l_ref − Σ c_ij (θe^i θp^j − θe_ref^i θp_ref^j),
 
 so that the moment arms r_e = −∂l/∂θe and r_p = −∂l/∂θp are its exact
-derivatives (virtual work) and l(θ_ref) = l_ref at the reference pose
-(elbow 90°, pronation 0) where anatomy.md gives the MoBL lengths. The c_ij are
-the least-squares fit of both moment arms to both tables of data/ (MoBL-ARMS
-4.1, Saul et al. 2015; muscles of Holzbaur et al. 2005).
+derivatives (virtual work) and l(θ_ref) = l_ref at the reference pose (elbow
+90°, pronation 0). The c_ij are the least-squares fit of both moment arms at
+every grid point. Columns used (data/README.md): `M_ma_elbow_m` for the elbow;
+for pronation `M_ma_prosup_negdLdq_m` where MoBL gives it (BIClong, BICshort,
+PT: computeMomentArm disagrees with the lengths there) and `M_ma_prosup_m`
+otherwise (SUP's length column is broken for pronation ≥ 5°).
+
+Basis: θe^i θp^j with i ≤ 5, j ≤ 4, 1 ≤ i + j ≤ 5 for a muscle crossing both
+joints, the θe (θp) powers alone for one crossing only the elbow (forearm).
 
 Run: .venv/bin/python tools/fit_muscle_paths.py > src/model/muscle/path_coefficients.rs
+(statistics on stderr).
 """
 
 import csv
@@ -22,78 +30,95 @@ import numpy as np
 
 DATA = pathlib.Path(__file__).resolve().parent.parent / "data"
 MUSCLES = ["BIClong", "BICshort", "TRIlong", "TRIlat", "TRImed", "BRA", "BRD", "PT", "SUP"]
-# Which DOFs each muscle crosses (anatomy.md "also crosses").
+# Which DOFs each muscle crosses (data/anatomy.md "also crosses"; MoBL's moment
+# arms are identically zero about the others).
 CROSSES = {
     "BIClong": (True, True), "BICshort": (True, True),
     "TRIlong": (True, False), "TRIlat": (True, False), "TRImed": (True, False),
     "BRA": (True, False), "BRD": (True, True), "PT": (True, True), "SUP": (False, True),
 }
-DEGREE = 4
-REF = (math.pi / 2, 0.0)
-
-
-def read(name):
-    with open(DATA / name) as f:
-        rows = list(csv.DictReader(f))
-    return rows
+NEGATIVE_LENGTH_GRADIENT = {"BIClong", "BICshort", "PT"}
+# Heads whose MoBL moment arms agree (within 1e-9 m for the biceps, 0.02 mm
+# for the triceps) share one fit to their pooled data: one polynomial each
+# on the hot path (src/model/muscle/path_geometry.rs).
+SHARED_FIT = {"BICshort": "BIClong", "TRIlat": "TRIlong", "TRImed": "TRIlong"}
+ELBOW_DEGREE, PRONATION_DEGREE, TOTAL_DEGREE = 5, 4, 5
+# The model's range of motion (src/model/joint.rs), where the fit is judged.
+PRONATION_LIMIT = 1.4
 
 
 def basis(elbow, prosup):
-    terms = []
     if elbow and prosup:
-        # Mixed terms only linear in one of the angles: the data lie on the two
-        # lines θp = 0 and θe = 90°, which identify these and no others, so the
-        # surface does not swing away between the lines.
-        terms = [
+        return [
             (i, j)
-            for i in range(DEGREE + 1)
-            for j in range(DEGREE + 1)
-            if 1 <= i + j <= DEGREE and (i <= 1 or j <= 1)
+            for i in range(ELBOW_DEGREE + 1)
+            for j in range(PRONATION_DEGREE + 1)
+            if 1 <= i + j <= TOTAL_DEGREE
         ]
-    elif elbow:
-        terms = [(i, 0) for i in range(1, DEGREE + 1)]
-    else:
-        terms = [(0, j) for j in range(1, DEGREE + 1)]
-    return terms
+    if elbow:
+        return [(i, 0) for i in range(1, ELBOW_DEGREE + 1)]
+    return [(0, j) for j in range(1, PRONATION_DEGREE + 1)]
 
 
 def design(terms, te, tp):
-    """Rows of −∂l/∂θe and −∂l/∂θp per coefficient at the given poses."""
-    de = np.array([[i * te ** (i - 1) * tp ** j if i > 0 else 0.0 for (i, j) in terms] for te, tp in zip(te, tp)])
-    dp = np.array([[j * te ** i * tp ** (j - 1) if j > 0 else 0.0 for (i, j) in terms] for te, tp in zip(te, tp)])
+    """Columns of −∂l/∂θe and −∂l/∂θp per coefficient at the given poses."""
+    de = np.stack([i * te ** (i - 1) * tp ** j if i > 0 else 0.0 * te for (i, j) in terms], axis=1)
+    dp = np.stack([j * te ** i * tp ** (j - 1) if j > 0 else 0.0 * te for (i, j) in terms], axis=1)
     return de, dp
 
 
 def main():
-    elbow_rows = read("momentarms_mobl_elbow.csv")
-    prosup_rows = read("momentarms_mobl_prosup.csv")
-    te = [math.radians(float(r["elbow_deg"])) for r in elbow_rows] + [REF[0]] * len(prosup_rows)
-    tp = [0.0] * len(elbow_rows) + [math.radians(float(r["prosup_deg(+pron)"])) for r in prosup_rows]
+    with open(DATA / "mobl_grid_elbow_prosup.csv") as f:
+        rows = list(csv.DictReader(f))
+    te = np.radians([float(r["elbow_deg"]) for r in rows])
+    tp = np.radians([float(r["pro_sup_deg"]) for r in rows])
+    in_range = np.abs(tp) <= PRONATION_LIMIT + 1e-9
+
+    def column(name):
+        return np.array([float(r[name]) for r in rows])
+
     out = sys.stdout
-    out.write("//! Generated by tools/fit_muscle_paths.py from data/momentarms_mobl_*.csv\n")
+    out.write("//! Generated by tools/fit_muscle_paths.py from data/mobl_grid_elbow_prosup.csv\n")
     out.write("//! (MoBL-ARMS 4.1, Saul et al. 2015, CMBBE; Holzbaur et al. 2005). Do not edit.\n")
-    out.write("//! Each entry: (i, j, c_ij) with c_ij in m/rad^(i+j); see `path.rs`.\n\n")
+    out.write("//! Each entry: (i, j, c_ij) with c_ij in m/rad^(i+j); see `path.rs`. Moment-arm\n")
+    out.write("//! errors are over the grid within the range of motion (pronation ±1.4 rad).\n\n")
+    def arms(m):
+        r_elbow = column(f"{m}_ma_elbow_m")
+        pronation = f"{m}_ma_prosup_negdLdq_m" if m in NEGATIVE_LENGTH_GRADIENT else f"{m}_ma_prosup_m"
+        return r_elbow, column(pronation)
+
+    fits = {}
     for m in MUSCLES:
         elbow, prosup = CROSSES[m]
         terms = basis(elbow, prosup)
-        re = np.array([float(r[f"{m}_r_elbow_mm"]) for r in elbow_rows + prosup_rows]) / 1000.0
-        rp = np.array([float(r[f"{m}_r_prosup_mm"]) for r in elbow_rows + prosup_rows]) / 1000.0
         de, dp = design(terms, te, tp)
-        rows, rhs = [], []
-        if elbow:
-            rows.append(de); rhs.append(re)
-        if prosup:
-            rows.append(dp); rhs.append(rp)
-        a = np.vstack(rows)
-        b = np.concatenate(rhs)
-        coef, *_ = np.linalg.lstsq(a, b, rcond=None)
-        rmse = math.sqrt(float(np.mean((a @ coef - b) ** 2)))
-        out.write(f"/// {m}: fit RMSE {rmse * 1000:.2f} mm over {len(b)} moment arms.\n")
+        group = SHARED_FIT.get(m, m)
+        if group not in fits:
+            blocks = []
+            for member in [g for g in MUSCLES if SHARED_FIT.get(g, g) == group]:
+                r_elbow_member, r_pronation_member = arms(member)
+                blocks += [(de, r_elbow_member)] if elbow else []
+                blocks += [(dp, r_pronation_member)] if prosup else []
+            fits[group], *_ = np.linalg.lstsq(
+                np.vstack([a for a, _ in blocks]), np.concatenate([b for _, b in blocks]), rcond=None
+            )
+        coef = fits[group]
+        r_elbow, r_pronation = arms(m)
+        stats = []
+        for name, a, b, crossed in (("elbow", de, r_elbow, elbow), ("pronation", dp, r_pronation, prosup)):
+            if not crossed:
+                continue
+            error = (a @ coef - b)[in_range]
+            stats.append(
+                f"{name} RMS {1000 * math.sqrt(float(np.mean(error ** 2))):.2f} mm, "
+                f"worst {1000 * float(np.max(np.abs(error))):.2f} mm"
+            )
+        out.write(f"/// {m}: {'; '.join(stats)}.\n")
         out.write(f"pub const {m.upper()}: &[(i32, i32, f64)] = &[\n")
         for (i, j), c in zip(terms, coef):
-            out.write(f"    ({i}, {j}, {c:.9e}),\n")
+            out.write(f"    ({i}, {j}, {c:.12e}),\n")
         out.write("];\n\n")
-        print(f"{m}: RMSE {rmse*1000:.2f} mm", file=sys.stderr)
+        print(f"{m}: {'; '.join(stats)}", file=sys.stderr)
 
 
 if __name__ == "__main__":

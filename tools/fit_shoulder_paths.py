@@ -3,7 +3,7 @@
 BIClong, BICshort and TRIlong cross the shoulder. In MoBL-ARMS 4.1's
 forward-flexion plane (elv_angle 90°, the plane of `shoulder.flexion`) their
 length change with shoulder elevation q does not depend on the elbow angle
-(the table is separable, anatomy.md), so it is a polynomial in q alone,
+(the table is separable, data/anatomy.md), so it is a polynomial in q alone,
 
     Δl(q) = Σ_{k=1..4} b_k q^k   (m),
 
@@ -12,7 +12,7 @@ from q = 0, and the moment arm about shoulder flexion is its exact
 derivative, r_s = −dΔl/dq (+ = shortens as the arm flexes). The fit follows
 the lengths, not the moment arms, because the passive and active forces
 follow the lengths: TRIlong's wrap contacts make its length jump by about
-3 mm near 55° and 95° (anatomy.md), which its moment-arm column does not
+3 mm near 55° and 95° (data/anatomy.md), which its moment-arm column does not
 show; the smooth fit spreads that jump, so TRIlong's r_s differs from the
 moment-arm column by a few mm (printed).
 

@@ -3,7 +3,7 @@
 
 /// Rate of the active state (1/s) for excitation u and active state a:
 /// ȧ = (u − a)(u/τ_act + (1 − u)/τ_deact), Zajac 1989 / He et al. 1991
-/// (anatomy.md): fast rise at high excitation, slower decay.
+/// (data/anatomy.md): fast rise at high excitation, slower decay.
 pub fn activation_rate(
     excitation: f64,
     active_state: f64,

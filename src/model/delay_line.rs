@@ -2,7 +2,7 @@
 //!
 //! A muscle answers its command, and the reflex loop the sensed angle, only
 //! one conduction time later (short-latency stretch reflex 20–30 ms,
-//! anatomy.md; "neural delay as a time offset followed by activation
+//! data/anatomy.md; "neural delay as a time offset followed by activation
 //! dynamics", as in the active human body models listed there). So the
 //! delay is a time shift, not a filter: before `delay` seconds have passed,
 //! nothing of a new command reaches the muscle.

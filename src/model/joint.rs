@@ -3,11 +3,13 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Elbow flexion range (rad): 0 = full extension; 2.5 rad ≈ 143°, between
-/// Boone & Azen 1979 (≈140° active flexion) and AAOS (150°); MoBL models 130°.
-pub const ELBOW_RANGE: (f64, f64) = (0.0, 2.5);
+/// Elbow flexion range (rad): 0 = full extension to 130° (2.269 rad), the
+/// range of MoBL-ARMS 4.1 (Holzbaur et al. 2005) whose moment arms the muscle
+/// paths are fitted to (data/mobl_grid_elbow_prosup.csv); active flexion
+/// reaches ≈140° (Boone & Azen 1979), but the paths have no data there.
+pub const ELBOW_RANGE: (f64, f64) = (0.0, 2.268_928_027_592_628_5);
 /// Pronation range (rad), − = supination: ±1.4 rad ≈ ±80°, pronation 76–80°,
-/// supination 80–82° (Boone & Azen 1979; AAOS), anatomy.md.
+/// supination 80–82° (Boone & Azen 1979; AAOS), data/anatomy.md.
 pub const PRONATION_RANGE: (f64, f64) = (-1.4, 1.4);
 
 /// Decay lengths inside the range beyond which an end stop's exponential
@@ -46,7 +48,7 @@ pub struct PassiveJoint {
 }
 
 impl PassiveJoint {
-    /// The elbow: damping 0.1 N·m·s/rad (MoBL-ARMS 4.1 [model], anatomy.md);
+    /// The elbow: damping 0.1 N·m·s/rad (MoBL-ARMS 4.1 [model], data/anatomy.md);
     /// end stop and friction: model assumptions, stiff enough to hold the range
     /// within 0.05 rad under full activation; friction 0.02 N·m, small enough
     /// that the relaxed forearm swings as a lightly damped pendulum for several
@@ -62,7 +64,7 @@ impl PassiveJoint {
         }
     }
 
-    /// Pronation/supination: damping 0.1 N·m·s/rad (MoBL, anatomy.md); end stop
+    /// Pronation/supination: damping 0.1 N·m·s/rad (MoBL, data/anatomy.md); end stop
     /// and friction: assumptions as for the elbow, scaled to the smaller moments.
     pub fn forearm() -> Self {
         PassiveJoint {

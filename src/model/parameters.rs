@@ -148,9 +148,14 @@ impl Default for Parameters {
                 positive_speed: 20.0,
                 negative_speed: 8.0,
             },
+            // Forearm gains 80/250 (50/150 before the paths were fitted on
+            // MoBL's whole grid, issue 11): tuned on the in-sample fast
+            // flexions with 0.5 kg and shoulder 0.5 rad, where PT saturates
+            // against the flexors' supination and the pronation held
+            // deviated by 0.056 rad (limit 0.05); now 0.048.
             human_servo_forearm: ServoGains {
-                position_gain: 50.0,
-                velocity_gain: 150.0,
+                position_gain: 80.0,
+                velocity_gain: 250.0,
                 positive_acceleration: 3000.0,
                 negative_acceleration: 3000.0,
                 positive_speed: 20.0,
@@ -179,7 +184,7 @@ impl Default for Parameters {
             activation_time_constant: 0.010,
             deactivation_time_constant: 0.040,
             // 25 ms: the short-latency stretch reflex of the elbow muscles,
-            // 20–30 ms (anatomy.md; Pruszynski & Scott 2012: 20–50 ms).
+            // 20–30 ms (data/anatomy.md; Pruszynski & Scott 2012: 20–50 ms).
             neural_delay: 0.025,
             muscle_strength_scale: 1.0,
             segment_mass_scale: 1.0,
@@ -204,7 +209,7 @@ pub mod ranges {
     pub const SHOULDER_FLEXION: (f64, f64) = (-PI, PI);
     pub const ACTIVATION_TIME_CONSTANT: (f64, f64) = (1.0e-3, 0.5);
     /// Up to the longest reflex loops: long-latency reflexes reach 100 ms
-    /// (anatomy.md).
+    /// (data/anatomy.md).
     pub const NEURAL_DELAY: (f64, f64) = (0.0, 0.2);
     pub const MUSCLE_STRENGTH_SCALE: (f64, f64) = (0.0, 10.0);
     pub const SEGMENT_MASS_SCALE: (f64, f64) = (0.1, 10.0);

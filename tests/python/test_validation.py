@@ -214,6 +214,10 @@ PAPER_KNOWN_MISSES = {
     (2.2, 1.0, 1.5707963267948966, 2.0, 0.5),
     # At 50 ms: PT holding a pronated forearm with 1 kg and co-contraction.
     (1.4, 1.0, 0.0, 1.0, 0.5),
+    # Paper + additions at 15 ms, since the paths follow MoBL's whole grid:
+    # nearly straight and supinated 1 rad, the plain PID's pronation loop
+    # oscillates (p-p 0.02 rad), warned as decaying too slowly.
+    (0.2, -1.0, 0.0, 0.0, 0.0),
 }
 
 

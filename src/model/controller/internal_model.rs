@@ -339,8 +339,8 @@ impl Allocation {
     /// where it is zero); then the pronation moment still missing after the
     /// groups' side effect (biceps supinates, PT pronates), handed over
     /// smoothly between PT and SUP. The correctors' own elbow moment (PT
-    /// flexes) is fed back to the groups in a few sweeps, so the moments
-    /// balance to rounding.
+    /// flexes) is fed back to the groups in a few (secant) sweeps, so the
+    /// moments balance to rounding.
     pub fn active(&self, extra_elbow: f64, extra_forearm: f64) -> [f64; MUSCLE_COUNT] {
         let (pt, sup) = (MuscleId::PT.index(), MuscleId::SUP.index());
         let moments = &self.active_moments;
@@ -355,20 +355,23 @@ impl Allocation {
         let supinator_capacity = moments[sup].1.abs();
         let elbow_needed = self.elbow_needed + extra_elbow;
         let forearm_needed = self.forearm_needed + extra_forearm;
-        let mut corrector_moment = 0.0;
-        let mut active = *baseline;
-        for _ in 0..BALANCE_SWEEPS {
+        // One sweep: the groups' levels for the elbow moment left after the
+        // correctors' `corrector_moment`, then the correctors for the
+        // pronation moment left after the groups' side effect; returns the
+        // active states and the correctors' own elbow moment.
+        let sweep = |corrector_moment: f64| {
             let (flexion, extension) =
                 smooth_split(elbow_needed - corrector_moment, self.elbow_tone);
             let (flexor_level, extensor_level) = (
                 level(flexion, self.flexor_capacity, self.flexor_room),
                 level(extension, self.extensor_capacity, self.extensor_room),
             );
-            active = std::array::from_fn(|m| match MUSCLE_ROLES[m].elbow {
-                r if r > 0.0 => baseline[m] + flexor_level,
-                r if r < 0.0 => baseline[m] + extensor_level,
-                _ => baseline[m],
-            });
+            let mut active: [f64; MUSCLE_COUNT] =
+                std::array::from_fn(|m| match MUSCLE_ROLES[m].elbow {
+                    r if r > 0.0 => baseline[m] + flexor_level,
+                    r if r < 0.0 => baseline[m] + extensor_level,
+                    _ => baseline[m],
+                });
             let side_effect: f64 = (0..MUSCLE_COUNT)
                 .map(|m| (active[m] - baseline[m]) * moments[m].1)
                 .sum();
@@ -380,7 +383,34 @@ impl Allocation {
             );
             active[pt] += pronator_extra;
             active[sup] += supinator_extra;
-            corrector_moment = pronator_extra * moments[pt].0 + supinator_extra * moments[sup].0;
+            (
+                active,
+                pronator_extra * moments[pt].0 + supinator_extra * moments[sup].0,
+            )
+        };
+        // The correctors' elbow moment c is the fixed point of the sweep,
+        // c = g(c). Plain iteration converges only as fast as the joints'
+        // coupling allows (slowly where PT holds a pronated forearm against
+        // the supinating flexors at high flexion: four sweeps left the hold
+        // off by 0.15 rad/s²); secant steps on g(c) − c find it to rounding
+        // in the same four sweeps, since g is nearly linear.
+        let (mut active, mut result) = sweep(0.0);
+        let mut previous = (0.0, result);
+        let mut corrector_moment = result;
+        for _ in 1..BALANCE_SWEEPS {
+            (active, result) = sweep(corrector_moment);
+            let residual = result - corrector_moment;
+            let (before, before_result) = previous;
+            let before_residual = before_result - before;
+            let step = corrector_moment - before;
+            previous = (corrector_moment, result);
+            corrector_moment = if step.abs() > 1e-12 * (1.0 + corrector_moment.abs())
+                && residual != before_residual
+            {
+                corrector_moment - residual * step / (residual - before_residual)
+            } else {
+                result
+            };
         }
         active
     }

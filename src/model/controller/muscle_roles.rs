@@ -17,7 +17,7 @@ const fn role(elbow: f64, forearm: f64) -> MuscleRole {
 }
 
 /// Roles in [`MuscleId::ALL`] order, by each muscle's main moment arms
-/// (anatomy.md): BIC flexes and supinates; TRI extends; BRA flexes; BRD
+/// (data/anatomy.md): BIC flexes and supinates; TRI extends; BRA flexes; BRD
 /// flexes (its pronation arm changes sign near +16°, so it takes no
 /// pronation role); PT flexes and pronates; SUP only supinates.
 pub const MUSCLE_ROLES: [MuscleRole; MUSCLE_COUNT] = [

@@ -4,7 +4,7 @@
 use super::MuscleProperties;
 
 /// Width of the Gaussian active force-length curve, exp(−(l̃−1)²/γ):
-/// γ = 0.2, a width √γ = 0.45 inside MADYMO's 0.4–0.55 (anatomy.md), chosen
+/// γ = 0.2, a width √γ = 0.45 inside MADYMO's 0.4–0.55 (data/anatomy.md), chosen
 /// so the flexors' isometric moment follows MoBL-ARMS 4.1's 24/44/72/89/57/40
 /// N·m at elbow 0/30/60/90/120/130° within 8 % (the earlier γ = 0.5 of
 /// Thelen 2003 gave 76/65 N·m at 120/130°).
@@ -16,7 +16,7 @@ pub const FORCE_LENGTH_SHAPE: f64 = 0.2;
 /// Eng 135:021005) (in MoBL its
 /// compliant tendon takes up part of the stretch, which this rigid tendon
 /// cannot). k_PE = 5 and ε0 = 0.64 (MoBL-ARMS 4.1's fibre strain at F_max,
-/// anatomy.md) shape the toe; the knee at strain 0.5 is fitted on this
+/// data/anatomy.md) shape the toe; the knee at strain 0.5 is fitted on this
 /// rigid-tendon geometry to MoBL's passive elbow moment at both shoulder
 /// postures of data/mobl_passive_elbow.csv: within 75 % of the tolerance
 /// max(0.3 N·m, 25 %) everywhere (tests/physics_muscle_curves.rs). The line
@@ -37,7 +37,7 @@ pub const PASSIVE_SLOPE_AT_LINEAR_STRAIN: f64 = 2.634_611_583_567_118_7;
 /// Hill's curvature constant of the concentric force-velocity branch,
 /// a/F_max = 0.25 (Hill 1938; MADYMO and Thelen 2003 default).
 pub const HILL_CURVATURE: f64 = 0.25;
-/// Eccentric force plateau f_V(∞) = 1.5 F_max (anatomy.md: 1.4–1.8; Thelen
+/// Eccentric force plateau f_V(∞) = 1.5 F_max (data/anatomy.md: 1.4–1.8; Thelen
 /// 2003 uses 1.4, Millard 2013 1.4–1.8).
 pub const ECCENTRIC_FORCE_PLATEAU: f64 = 1.5;
 

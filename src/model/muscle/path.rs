@@ -3,14 +3,14 @@
 
 use std::f64::consts::FRAC_PI_2;
 
-/// Reference pose of the path lengths: elbow 90°, pronation 0 (anatomy.md).
+/// Reference pose of the path lengths: elbow 90°, pronation 0 (data/anatomy.md).
 pub const REFERENCE_POSE: (f64, f64) = (FRAC_PI_2, 0.0);
 
 /// Highest power of either angle in a path polynomial.
-const MAX_POWER: usize = 4;
+const MAX_POWER: usize = 5;
 
 /// Powers (i, j) of the monomials θe^i·θp^j a path polynomial may use:
-/// i + j ≤ 4 with i ≤ 1 or j ≤ 1 (the fit's basis, tools/fit_muscle_paths.py);
+/// i ≤ 5, j ≤ 4, 1 ≤ i + j ≤ 5 (the fit's basis, tools/fit_muscle_paths.py);
 /// the constant term is the length's own.
 pub(super) const MONOMIALS: [(usize, usize); MONOMIAL_COUNT] = [
     (0, 1),
@@ -21,13 +21,19 @@ pub(super) const MONOMIALS: [(usize, usize); MONOMIAL_COUNT] = [
     (1, 1),
     (1, 2),
     (1, 3),
+    (1, 4),
     (2, 0),
     (2, 1),
+    (2, 2),
+    (2, 3),
     (3, 0),
     (3, 1),
+    (3, 2),
     (4, 0),
+    (4, 1),
+    (5, 0),
 ];
-pub(super) const MONOMIAL_COUNT: usize = 13;
+pub(super) const MONOMIAL_COUNT: usize = 19;
 
 /// The monomials of [`MONOMIALS`] and their two partial derivatives at one
 /// pose: computed once per pose and shared by all muscles.

@@ -1,8 +1,8 @@
 //! All nine paths at one pose in one pass. The distinct path polynomials
-//! (the two heads of biceps share one fit, as do TRIlat and TRImed: their
-//! MoBL moment arms are equal) are stored by monomial across polynomials, so
+//! (the two heads of biceps share one fit, as do the three heads of
+//! triceps: their MoBL moment arms are equal) are stored by monomial across polynomials, so
 //! each monomial of the pose multiplies one row of coefficients: a
-//! matrix-vector product the compiler vectorises, 7 polynomials for 9 paths.
+//! matrix-vector product the compiler vectorises, 6 polynomials for 9 paths.
 //! The sums are [`PolynomialSums::at_pose`], which each muscle's own
 //! `path.at_pose` uses too, so the results agree bit for bit.
 
@@ -11,7 +11,7 @@ use super::{MuscleProperties, MUSCLE_COUNT};
 
 /// Polynomial lanes evaluated when the distinct polynomials fit in them (an
 /// even count, for two-wide vector registers); otherwise all nine are.
-const NARROW_LANES: usize = 8;
+const NARROW_LANES: usize = 6;
 
 /// The muscles' paths: coefficients by monomial (row) and distinct
 /// polynomial (column), and each muscle's polynomial and length constant.

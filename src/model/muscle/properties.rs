@@ -2,7 +2,7 @@
 //!
 //! Source of every number unless noted: MoBL-ARMS 4.1 (`MOBL_ARMS_41.osim`,
 //! Saul et al. 2015, CMBBE; muscle set of Holzbaur et al. 2005, Ann Biomed
-//! Eng 33:829), as tabulated in anatomy.md: maximum isometric force, optimal
+//! Eng 33:829), as tabulated in data/anatomy.md: maximum isometric force, optimal
 //! fibre length, tendon slack length, pennation at optimal length, and
 //! muscle-tendon length at elbow 90°, pronation 0.
 
@@ -12,7 +12,7 @@ use super::shoulder_path::ShoulderPath;
 use super::{MuscleId, MUSCLE_COUNT};
 
 /// Maximum contraction velocity in optimal fibre lengths per second, the same
-/// for all muscles (Thelen 2003; OpenSim Thelen/Millard default, anatomy.md).
+/// for all muscles (Thelen 2003; OpenSim Thelen/Millard default, data/anatomy.md).
 pub const MAX_CONTRACTION_VELOCITY_IN_OPTIMAL_LENGTHS: f64 = 10.0;
 
 /// Properties of one muscle, set only by [`MuscleProperties::new`], which
@@ -147,7 +147,7 @@ type Row = (
     &'static [(i32, i32, f64)],
 );
 
-// [model: MOBL_ARMS_41.osim] via anatomy.md; lengths at 90°/0 likewise.
+// [model: MOBL_ARMS_41.osim] via data/anatomy.md; lengths at 90°/0 likewise.
 const TABLE: [Row; MUSCLE_COUNT] = [
     (
         MuscleId::BIClong,

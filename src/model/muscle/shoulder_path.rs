@@ -1,6 +1,6 @@
 //! How the three muscles that cross the shoulder (BIClong, BICshort,
 //! TRIlong) change length with `shoulder.flexion`. MoBL-ARMS 4.1's shoulder
-//! and elbow moment arms are separable (anatomy.md), so the shoulder adds a
+//! and elbow moment arms are separable (data/anatomy.md), so the shoulder adds a
 //! length change of its own angle to the elbow/pronation path.
 
 use super::shoulder_coefficients as fit;
