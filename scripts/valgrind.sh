@@ -29,19 +29,30 @@ gcc -std=c99 -Wall -Wextra -Werror -pedantic -O1 -g -I "$headers" tests/c/harnes
     -o "$work/harness" -ldl -lm
 
 echo "== valgrind: C harness"
-HARNESS_KEEP_LIBRARY=1 valgrind -q --error-exitcode=1 --leak-check=full \
+# One run: its log holds the errors (which fail it) and the leak summary.
+harness_status=0
+HARNESS_KEEP_LIBRARY=1 valgrind --error-exitcode=1 --leak-check=full \
     --errors-for-leak-kinds=definite,indirect --show-leak-kinds=definite,indirect \
-    --log-file="$work/harness.log" "$work/harness" "$work/fmu"
-HARNESS_KEEP_LIBRARY=1 valgrind --leak-check=full "$work/harness" "$work/fmu" 2>&1 \
-    | grep -E 'ERROR SUMMARY|definitely lost|indirectly lost' | sed 's/^==[0-9]*== /valgrind: /'
+    --log-file="$work/harness.log" "$work/harness" "$work/fmu" || harness_status=$?
+grep -E 'ERROR SUMMARY|definitely lost|indirectly lost' "$work/harness.log" \
+    | sed 's/^==[0-9]*== /valgrind: /'
+if ((harness_status != 0)); then
+    cat "$work/harness.log" >&2
+    exit "$harness_status"
+fi
 
 echo "== valgrind: fmpy robustness tests"
-# (Each initialization runs the stability analysis, and under valgrind a
-# default one costs seconds: the subset keeps the wrong-state calls of
-# fmi2DoStep only; --full runs them all.)
+# (Each initialization runs the stability analysis, a second or two under
+# valgrind: the subset keeps the wrong-state calls of fmi2DoStep only;
+# --full runs them all.)
 selection=(-k "corrupt or null_callbacks or unknown or absurd or bad_steps or recovers or every_call_in_every_state and doStep")
 ((full)) && selection=()
 export ACTIVEARM_FMU=$PWD/target/fmu/ActiveArm.fmu
+# Every instance starts at elbow 90°, where the given gains suffice: one loop
+# analysis per initialization instead of a gain search (fmpy unloads the
+# library with each instance, so the process-wide memo of the choice does not
+# help; see tests/python/test_robustness.py).
+export ACTIVEARM_VALGRIND_ELBOW_START=1.5707963267948966
 PYTHONMALLOC=malloc valgrind --xml=yes --xml-file="$work/python.xml" --leak-check=no \
     --num-callers=40 .venv/bin/python -m pytest tests/python/test_robustness.py -q \
     -p no:cacheprovider "${selection[@]}"

@@ -7,6 +7,7 @@ tested through the C API in tests/robustness_*.rs."""
 import ctypes
 import itertools
 import math
+import os
 
 import numpy as np
 import pytest
@@ -47,6 +48,15 @@ class Recorder:
         return any(s == label and all(p in m for p in parts) for s, m in self.entries)
 
 
+# scripts/valgrind.sh starts every instance at elbow 90°, where the given
+# feedback gains suffice and initialization analyses the loop once: at the
+# default start posture it tries three gain factors (25 ms here, about 10 s
+# under valgrind, for every test: fmpy unloads the library with each
+# instance, and the process-wide memo of the choice with it).
+VALGRIND_ELBOW_START = (float(os.environ["ACTIVEARM_VALGRIND_ELBOW_START"])
+                        if "ACTIVEARM_VALGRIND_ELBOW_START" in os.environ else None)
+
+
 class Arm:
     """An FMU2Slave with a recording logger and names for references."""
 
@@ -69,6 +79,9 @@ class Arm:
         return self.slave.getReal([self.vr(name)])[0]
 
     def initialize(self, stop_time=2.0):
+        if VALGRIND_ELBOW_START is not None:
+            for name in ("elbow.angle_start", "elbow.target"):
+                self.set(name, VALGRIND_ELBOW_START)
         self.slave.setupExperiment(startTime=0.0, stopTime=stop_time)
         self.slave.enterInitializationMode()
         self.slave.exitInitializationMode()
