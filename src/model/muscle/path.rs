@@ -11,28 +11,34 @@ const MAX_POWER: usize = 5;
 
 /// Powers (i, j) of the monomials θe^i·θp^j a path polynomial may use:
 /// i ≤ 5, j ≤ 4, 1 ≤ i + j ≤ 5 (the fit's basis, tools/fit_muscle_paths.py);
-/// the constant term is the length's own.
+/// the constant term is the length's own. Ordered θp alone, θe alone, then
+/// both, so that each group's sums run without a test per row
+/// ([`PolynomialSums::at_pose`]).
 pub(super) const MONOMIALS: [(usize, usize); MONOMIAL_COUNT] = [
     (0, 1),
     (0, 2),
     (0, 3),
     (0, 4),
     (1, 0),
+    (2, 0),
+    (3, 0),
+    (4, 0),
+    (5, 0),
     (1, 1),
     (1, 2),
     (1, 3),
     (1, 4),
-    (2, 0),
     (2, 1),
     (2, 2),
     (2, 3),
-    (3, 0),
     (3, 1),
     (3, 2),
-    (4, 0),
     (4, 1),
-    (5, 0),
 ];
+/// Monomials with θp alone ([`MONOMIALS`]`[..FOREARM_ONLY]`), then θe alone
+/// (up to `MIXED_START`), then both.
+const FOREARM_ONLY: usize = 4;
+const MIXED_START: usize = 9;
 pub(super) const MONOMIAL_COUNT: usize = 19;
 
 /// The monomials of [`MONOMIALS`] and their two partial derivatives at one
@@ -44,30 +50,45 @@ pub struct Pose {
     pub(super) forearm_slope: [f64; MONOMIAL_COUNT],
 }
 
+/// θ^n and its slope n·θ^(n−1) (0 for n = 0) for n = 0 … [`MAX_POWER`].
+fn powers_and_slopes(angle: f64) -> ([f64; MAX_POWER + 1], [f64; MAX_POWER + 1]) {
+    let mut power = [1.0; MAX_POWER + 1];
+    let mut slope = [0.0; MAX_POWER + 1];
+    for n in 1..=MAX_POWER {
+        power[n] = power[n - 1] * angle;
+        slope[n] = n as f64 * power[n - 1];
+    }
+    (power, slope)
+}
+
 impl Pose {
     /// The pose (elbow flexion, pronation) in rad.
     pub fn new(elbow_angle: f64, forearm_angle: f64) -> Self {
-        let powers = |angle: f64| {
-            let mut p = [1.0; MAX_POWER + 1];
-            for k in 1..=MAX_POWER {
-                p[k] = p[k - 1] * angle;
-            }
-            p
+        let (elbow, elbow_slope) = powers_and_slopes(elbow_angle);
+        let (forearm, forearm_slope) = powers_and_slopes(forearm_angle);
+        let mut pose = Pose {
+            value: [0.0; MONOMIAL_COUNT],
+            elbow_slope: [0.0; MONOMIAL_COUNT],
+            forearm_slope: [0.0; MONOMIAL_COUNT],
         };
-        let (elbow, forearm) = (powers(elbow_angle), powers(forearm_angle));
-        // d(θ^n)/dθ = n·θ^(n−1), and 0 for n = 0.
-        let slope = |powers: &[f64; MAX_POWER + 1], n: usize| {
-            if n == 0 {
-                0.0
-            } else {
-                n as f64 * powers[n - 1]
+        // The groups of [`MONOMIALS`] in their order, as loops the compiler
+        // unrolls with every index folded (a loop over the table itself was
+        // not: twice the instructions of the whole path sum);
+        // `the_pose_holds_each_monomial_of_the_table` checks the two agree.
+        pose.value[..FOREARM_ONLY].copy_from_slice(&forearm[1..=FOREARM_ONLY]);
+        pose.forearm_slope[..FOREARM_ONLY].copy_from_slice(&forearm_slope[1..=FOREARM_ONLY]);
+        pose.value[FOREARM_ONLY..MIXED_START].copy_from_slice(&elbow[1..]);
+        pose.elbow_slope[FOREARM_ONLY..MIXED_START].copy_from_slice(&elbow_slope[1..]);
+        let mut k = MIXED_START;
+        for i in 1..MAX_POWER {
+            for j in 1..=(MAX_POWER - i).min(4) {
+                pose.value[k] = elbow[i] * forearm[j];
+                pose.elbow_slope[k] = elbow_slope[i] * forearm[j];
+                pose.forearm_slope[k] = elbow[i] * forearm_slope[j];
+                k += 1;
             }
-        };
-        Pose {
-            value: MONOMIALS.map(|(i, j)| elbow[i] * forearm[j]),
-            elbow_slope: MONOMIALS.map(|(i, j)| slope(&elbow, i) * forearm[j]),
-            forearm_slope: MONOMIALS.map(|(i, j)| elbow[i] * slope(&forearm, j)),
         }
+        pose
     }
 }
 
@@ -91,27 +112,34 @@ impl<const L: usize> PolynomialSums<L> {
     /// The sums of the first `L` polynomials whose coefficients stand by
     /// monomial (row) and polynomial (lane), at a pose. The one summation of
     /// every path evaluation, so all agree bit for bit.
+    // Index loops over constant ranges: they unroll with the indices folded
+    // (the iterator form clippy suggests cost 3-5 % more instructions per
+    // simulated second).
+    #[allow(clippy::needless_range_loop)]
     pub(super) fn at_pose<const W: usize>(
         coefficients: &[[f64; W]; MONOMIAL_COUNT],
         pose: &Pose,
     ) -> Self {
         let [mut value, mut elbow_slope, mut forearm_slope] = [[0.0; L]; 3];
-        for (k, row) in coefficients.iter().enumerate() {
-            let (elbow_power, forearm_power) = MONOMIALS[k];
+        // A monomial without θe (θp) has no slope in it: its group skips
+        // that sum rather than adding zeros.
+        let add = |sums: &mut [f64; L], row: &[f64; W], factor: f64| {
             for lane in 0..L {
-                value[lane] += row[lane] * pose.value[k];
+                sums[lane] += row[lane] * factor;
             }
-            // A monomial without θe (θp) has no slope in it: skipped, not added as 0.
-            if elbow_power > 0 {
-                for lane in 0..L {
-                    elbow_slope[lane] += row[lane] * pose.elbow_slope[k];
-                }
-            }
-            if forearm_power > 0 {
-                for lane in 0..L {
-                    forearm_slope[lane] += row[lane] * pose.forearm_slope[k];
-                }
-            }
+        };
+        for k in 0..FOREARM_ONLY {
+            add(&mut value, &coefficients[k], pose.value[k]);
+            add(&mut forearm_slope, &coefficients[k], pose.forearm_slope[k]);
+        }
+        for k in FOREARM_ONLY..MIXED_START {
+            add(&mut value, &coefficients[k], pose.value[k]);
+            add(&mut elbow_slope, &coefficients[k], pose.elbow_slope[k]);
+        }
+        for k in MIXED_START..MONOMIAL_COUNT {
+            add(&mut value, &coefficients[k], pose.value[k]);
+            add(&mut elbow_slope, &coefficients[k], pose.elbow_slope[k]);
+            add(&mut forearm_slope, &coefficients[k], pose.forearm_slope[k]);
         }
         PolynomialSums {
             value,
@@ -206,5 +234,48 @@ impl MusclePath {
     /// Length and moment arms at the pose (elbow flexion, pronation) in rad.
     pub fn at(&self, elbow_angle: f64, forearm_angle: f64) -> PathPoint {
         self.at_pose(&Pose::new(elbow_angle, forearm_angle))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_pose_holds_each_monomial_of_the_table() {
+        let (elbow, forearm) = (1.3_f64, -0.7_f64);
+        let pose = Pose::new(elbow, forearm);
+        let power = |x: f64, n: usize| x.powi(n as i32);
+        let slope = |x: f64, n: usize| {
+            if n == 0 {
+                0.0
+            } else {
+                n as f64 * power(x, n - 1)
+            }
+        };
+        for (k, &(i, j)) in MONOMIALS.iter().enumerate() {
+            let expected = [
+                power(elbow, i) * power(forearm, j),
+                slope(elbow, i) * power(forearm, j),
+                power(elbow, i) * slope(forearm, j),
+            ];
+            let got = [pose.value[k], pose.elbow_slope[k], pose.forearm_slope[k]];
+            for (g, e) in got.iter().zip(expected) {
+                assert!(
+                    (g - e).abs() <= 1e-14 * e.abs().max(1.0),
+                    "θe^{i}·θp^{j}: {got:?} vs {expected:?}"
+                );
+            }
+        }
+        // The groups' bounds follow the table.
+        assert!(MONOMIALS[..FOREARM_ONLY]
+            .iter()
+            .all(|&(i, j)| i == 0 && j > 0));
+        assert!(MONOMIALS[FOREARM_ONLY..MIXED_START]
+            .iter()
+            .all(|&(i, j)| i > 0 && j == 0));
+        assert!(MONOMIALS[MIXED_START..]
+            .iter()
+            .all(|&(i, j)| i > 0 && j > 0));
     }
 }
