@@ -1,4 +1,5 @@
-//! Convergence study of the internal step: the largest elbow-angle error of
+//! Convergence study of the internal step: the largest error of each angle
+//! (elbow, pronation) of
 //! the fast flexion (target 0.2 → 1.8 rad at 0.1 s, back at 0.35 s; 1 ms
 //! communication steps) against a run with a much finer step, for a series
 //! of steps, and the observed order between successive ones.
@@ -6,7 +7,7 @@
 
 use activearm::model::{Arm, ControllerMode, Inputs, Parameters};
 
-fn trajectory(parameters: &Parameters, duration: f64, target: f64) -> Vec<f64> {
+fn trajectory(parameters: &Parameters, duration: f64, target: f64) -> Vec<(f64, f64)> {
     let mut arm = Arm::initialized(parameters.clone(), Inputs::holding(0.2, 0.0), 0.0).unwrap();
     let steps = (duration / 1e-3).round() as usize;
     let mut angles = Vec::with_capacity(steps);
@@ -18,7 +19,8 @@ fn trajectory(parameters: &Parameters, duration: f64, target: f64) -> Vec<f64> {
             arm.set_inputs(Inputs::holding(0.2, 0.0)).unwrap();
         }
         arm.advance(1e-3).unwrap();
-        angles.push(arm.outputs().elbow_angle);
+        let outputs = arm.outputs();
+        angles.push((outputs.elbow_angle, outputs.forearm_angle));
     }
     angles
 }
@@ -50,18 +52,23 @@ fn main() {
         let mut q = p.clone();
         q.solver_step_size = h;
         let run = trajectory(&q, duration, target);
-        let (at, error) = run
-            .iter()
-            .zip(&reference)
-            .map(|(a, b)| (a - b).abs())
-            .enumerate()
-            .fold((0, 0.0), |m, (k, e)| if e > m.1 { (k, e) } else { m });
+        let worst = |angle: fn(&(f64, f64)) -> f64| {
+            run.iter()
+                .zip(&reference)
+                .map(|(a, b)| (angle(a) - angle(b)).abs())
+                .enumerate()
+                .fold((0, 0.0), |m, (k, e)| if e > m.1 { (k, e) } else { m })
+        };
+        let (at, elbow_error) = worst(|a| a.0);
+        let (_, forearm_error) = worst(|a| a.1);
+        let error = elbow_error.max(forearm_error);
         let order = previous.map_or(f64::NAN, |e| (e / error).log2());
         println!(
-            "h = {:8.3e} s  error = {:9.3e} rad (t = {:.3} s)  order = {:5.2}",
+            "h = {:8.3e} s  elbow {:9.3e} rad (t = {:.3} s)  pronation {:9.3e} rad  order (larger) = {:5.2}",
             h,
-            error,
+            elbow_error,
             (at + 1) as f64 * 1e-3,
+            forearm_error,
             order
         );
         previous = Some(error);
