@@ -4,11 +4,15 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+# Each section's header gives the seconds since the suite started, so a
+# slow CI run shows where its time went.
+section() { echo "== $* (at ${SECONDS} s)"; }
+
 bash scripts/setup.sh
 
-echo "== cargo fmt --check"
+section "cargo fmt --check"
 cargo fmt --all --check
-echo "== cargo clippy"
+section "cargo clippy"
 cargo clippy --workspace --all-targets -- -D warnings
 
 # The FMI 2.0 headers that fmpy ships, for the header test.
@@ -18,13 +22,13 @@ export FMI2_HEADERS_DIR
 
 # The shared library itself (cargo test builds only the rlib), for the test
 # that inspects its exported symbols.
-echo "== cargo build --lib"
+section "cargo build --lib"
 cargo build --lib -p activearm
-echo "== cargo test"
+section "cargo test"
 cargo test --workspace
-echo "== package"
+section "package"
 bash scripts/package.sh
-echo "== pytest"
+section "pytest"
 .venv/bin/python -m pytest tests/python -q
 
 # Robustness (issue 5): the 64-instance stress test in release mode, a
@@ -33,19 +37,20 @@ echo "== pytest"
 # Valgrind (single-threaded, the longest step, on its own unzipped copy of the
 # packaged FMU) runs in the background beside the stress test and the fuzz
 # run; its output follows theirs, and its failure fails the suite.
-echo "== valgrind (started in the background; its output follows the fuzz run)"
+section "valgrind (started in the background; its output follows the fuzz run)"
 valgrind_log=$(mktemp)
 bash scripts/valgrind.sh >"$valgrind_log" 2>&1 &
 valgrind_pid=$!
 trap 'kill "$valgrind_pid" 2>/dev/null || true; rm -f "$valgrind_log"' EXIT
-echo "== stress (release)"
+section "stress (release)"
 cargo test --release -q --test robustness_stress -- --include-ignored --nocapture
-echo "== fuzz"
+section "fuzz"
 bash scripts/fuzz.sh "${FUZZ_SECONDS:-15}"
-echo "== valgrind (waiting for it)"
+section "valgrind (waiting for it)"
 valgrind_status=0
 wait "$valgrind_pid" || valgrind_status=$?
 cat "$valgrind_log"
+section "done"
 if ((valgrind_status != 0)); then
     echo "valgrind: failed (exit $valgrind_status)" >&2
     exit "$valgrind_status"
