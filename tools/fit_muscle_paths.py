@@ -114,10 +114,14 @@ def main():
                 f"worst {1000 * float(np.max(np.abs(error))):.2f} mm"
             )
         out.write(f"/// {m}: {'; '.join(stats)}.\n")
-        out.write(f"pub const {m.upper()}: &[(i32, i32, f64)] = &[\n")
-        for (i, j), c in zip(terms, coef):
-            out.write(f"    ({i}, {j}, {c:.12e}),\n")
-        out.write("];\n\n")
+        if group != m:
+            # The pooled fit, written once under the group's first muscle.
+            out.write(f"pub const {m.upper()}: &[(i32, i32, f64)] = {group.upper()};\n\n")
+        else:
+            out.write(f"pub const {m.upper()}: &[(i32, i32, f64)] = &[\n")
+            for (i, j), c in zip(terms, coef):
+                out.write(f"    ({i}, {j}, {c:.12e}),\n")
+            out.write("];\n\n")
         print(f"{m}: {'; '.join(stats)}", file=sys.stderr)
 
 

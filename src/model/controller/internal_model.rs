@@ -394,16 +394,17 @@ impl Allocation {
         // the supinating flexors at high flexion: four sweeps left the hold
         // off by 0.15 rad/s²); secant steps on g(c) − c find it to rounding
         // in the same four sweeps, since g is nearly linear.
-        let (mut active, mut result) = sweep(0.0);
-        let mut previous = (0.0, result);
-        let mut corrector_moment = result;
+        let (mut active, first) = sweep(0.0);
+        // The last sweep's (c, g(c) − c).
+        let mut previous = (0.0, first);
+        let mut corrector_moment = first;
         for _ in 1..BALANCE_SWEEPS {
+            let result;
             (active, result) = sweep(corrector_moment);
             let residual = result - corrector_moment;
-            let (before, before_result) = previous;
-            let before_residual = before_result - before;
+            let (before, before_residual) = previous;
             let step = corrector_moment - before;
-            previous = (corrector_moment, result);
+            previous = (corrector_moment, residual);
             corrector_moment = if step.abs() > 1e-12 * (1.0 + corrector_moment.abs())
                 && residual != before_residual
             {

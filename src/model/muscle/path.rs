@@ -35,8 +35,9 @@ pub(super) const MONOMIALS: [(usize, usize); MONOMIAL_COUNT] = [
     (3, 2),
     (4, 1),
 ];
-/// Monomials with θp alone ([`MONOMIALS`]`[..FOREARM_ONLY]`), then θe alone
-/// (up to `MIXED_START`), then both.
+/// Monomials with θp alone ([`MONOMIALS`]`[..FOREARM_ONLY]`: θp^1…θp^4, so
+/// also the highest power of θp), then θe alone (up to `MIXED_START`), then
+/// both.
 const FOREARM_ONLY: usize = 4;
 const MIXED_START: usize = 9;
 pub(super) const MONOMIAL_COUNT: usize = 19;
@@ -81,7 +82,7 @@ impl Pose {
         pose.elbow_slope[FOREARM_ONLY..MIXED_START].copy_from_slice(&elbow_slope[1..]);
         let mut k = MIXED_START;
         for i in 1..MAX_POWER {
-            for j in 1..=(MAX_POWER - i).min(4) {
+            for j in 1..=(MAX_POWER - i).min(FOREARM_ONLY) {
                 pose.value[k] = elbow[i] * forearm[j];
                 pose.elbow_slope[k] = elbow_slope[i] * forearm[j];
                 pose.forearm_slope[k] = elbow[i] * forearm_slope[j];
