@@ -24,6 +24,7 @@ use super::parameters::{ControllerMode, Parameters};
 use super::segments::SegmentInertia;
 use super::stability::analyse;
 use super::state::State;
+use super::step_stiffness::{self, StepStiffness};
 
 /// The slowest decay (1/s) of the linearised closed loop at the start
 /// posture for which the given feedback gains are kept: 1 1/s, so that a
@@ -113,7 +114,11 @@ const EQUILIBRIUM_TOLERANCE: f64 = 1e-11;
 /// well inside RK4's stability limit (2.8) and accurate enough in an impact.
 const MAX_STIFF_PHASE_PER_STEP: f64 = 0.5;
 /// Most sub-steps one internal step is split into.
-const MAX_SUBSTEPS: usize = 4096;
+const MAX_SUBSTEPS: usize = step_stiffness::MAX_SUBSTEPS as usize;
+/// Postures (elbow, pronation; rad) besides the start posture at which the
+/// step stiffness is probed: mid-range, and flexed in supination, where
+/// neither pronation muscle group saturates.
+const STIFFNESS_PROBES: [(f64, f64); 2] = [(1.2, 0.0), (0.4, -1.0)];
 
 /// The physical constants of one arm, derived from its parameters (the
 /// biarticular muscles at its `shoulder.flexion`).
@@ -168,6 +173,7 @@ pub struct ArmSnapshot {
     pub anchor_time: f64,
     pub delay_line: DelayLine,
     pub feedback_scale: FeedbackScale,
+    pub step_stiffness: StepStiffness,
 }
 
 /// Factors on one joint's feedback gains.
@@ -268,6 +274,9 @@ pub struct Arm {
     delay_line: DelayLine,
     /// Factors on the feedback gains (see [`FeedbackScale`]).
     feedback_scale: FeedbackScale,
+    /// Sub-steps every internal step is split into for the configuration's
+    /// fastest modes ([`crate::model::step_stiffness`]).
+    step_stiffness: StepStiffness,
     /// The outputs at (`time`, `state`), computed on first request after a
     /// change (a host that reads only the angles never pays for them).
     outputs: OnceCell<Outputs>,
@@ -294,6 +303,7 @@ impl Arm {
             anchor_time: start_time,
             delay_line: DelayLine::settled(start_time, Command::default(), capacity),
             feedback_scale: FeedbackScale::GIVEN,
+            step_stiffness: StepStiffness::NONE,
             outputs: OnceCell::new(),
         };
         arm.settle();
@@ -325,8 +335,10 @@ impl Arm {
             ..inputs
         };
         let memo_key = gain_memo::key(&parameters, &holding_inputs, start_time);
-        if let Some(best) = gain_memo::recall(&memo_key) {
-            return Arm::with_feedback_scale(parameters, inputs, start_time, best);
+        if let Some((best, stiffness)) = gain_memo::recall(&memo_key) {
+            let mut arm = Arm::with_feedback_scale(parameters, inputs, start_time, best)?;
+            arm.step_stiffness = stiffness;
+            return Ok(arm);
         }
         let mut arm = Arm::new(parameters.clone(), holding_inputs, start_time)?;
         let given = analyse(&arm).growth_rate;
@@ -392,8 +404,46 @@ impl Arm {
             let elbow = best.elbow;
             search(&mut factors.iter().map(|f| (elbow, factor(f))), &mut best);
         }
-        gain_memo::remember(memo_key, best);
-        Arm::with_feedback_scale(parameters, inputs, start_time, best)
+        let mut arm = Arm::with_feedback_scale(parameters, inputs, start_time, best)?;
+        arm.step_stiffness = arm.survey_step_stiffness()?;
+        gain_memo::remember(memo_key, (best, arm.step_stiffness));
+        Ok(arm)
+    }
+
+    /// The sub-steps this configuration needs ([`step_stiffness::survey`]),
+    /// probed at rest at the start posture and at [`STIFFNESS_PROBES`] (the
+    /// controller's loops saturate near the end of the range, which hides
+    /// their stiffness there), each as settled and with every active state
+    /// at 1 (the muscles' largest force–velocity damping).
+    fn survey_step_stiffness(&self) -> Result<StepStiffness, SetupError> {
+        let mut arms = vec![self.clone()];
+        for &(elbow, forearm) in &STIFFNESS_PROBES {
+            let parameters = Parameters {
+                elbow_angle_start: elbow,
+                forearm_angle_start: forearm,
+                ..self.parameters.clone()
+            };
+            let inputs = Inputs {
+                elbow_target: elbow,
+                forearm_target: forearm,
+                ..self.inputs
+            };
+            let mut arm = Arm::new(parameters, inputs, self.start_time)?;
+            arm.feedback_scale = self.feedback_scale;
+            arm.settle();
+            arms.push(arm);
+        }
+        let mut probes = Vec::with_capacity(2 * arms.len());
+        for arm in &arms {
+            let settled = arm.state;
+            let mut activated = settled;
+            activated.active_state = [1.0; MUSCLE_COUNT];
+            activated.model.active_state = [1.0; MUSCLE_COUNT];
+            probes.push((arm, settled));
+            probes.push((arm, activated));
+        }
+        step_stiffness::survey(self.parameters.solver_step_size, &probes)
+            .map_err(SetupError::TooStiff)
     }
 
     /// [`Arm::new`] with the given feedback scale, settled with it.
@@ -418,6 +468,12 @@ impl Arm {
             ControllerMode::Human => self.parameters.human_max_excitation - self.knee(),
             ControllerMode::Paper => 0.95,
         }
+    }
+
+    /// The sub-steps every internal step is split into (at least; the end
+    /// stops may ask for more).
+    pub fn step_stiffness(&self) -> &StepStiffness {
+        &self.step_stiffness
     }
 
     /// The factors on the feedback gains and the closed loop's growth rate.
@@ -640,11 +696,12 @@ impl Arm {
         if !(snapshot.delay_line.is_valid() && snapshot.delay_line.latest().0 <= snapshot.time) {
             return Err(SetupError::InvalidDelayLine);
         }
-        if !snapshot.feedback_scale.is_valid() {
+        if !(snapshot.feedback_scale.is_valid() && snapshot.step_stiffness.is_valid()) {
             return Err(SetupError::NonFiniteState);
         }
         let mut arm = Arm::new(snapshot.parameters, snapshot.inputs, snapshot.start_time)?;
         arm.feedback_scale = snapshot.feedback_scale;
+        arm.step_stiffness = snapshot.step_stiffness;
         arm.state = snapshot.state;
         arm.time = snapshot.time;
         arm.anchor_state = snapshot.anchor_state;
@@ -667,6 +724,7 @@ impl Arm {
             anchor_time: self.anchor_time,
             delay_line: self.delay_line.clone(),
             feedback_scale: self.feedback_scale,
+            step_stiffness: self.step_stiffness,
         }
     }
 
@@ -832,7 +890,10 @@ impl Arm {
     fn integrate(&mut self, time: f64, state: &State, dt: f64) -> State {
         let (first_rate, command) = self.evaluate(time, state, &self.delay_line, None);
         self.delay_line.record(time, command);
-        let substeps = self.stiff_substeps(state, dt);
+        let substeps = self
+            .stiff_substeps(state, dt)
+            .max(self.step_stiffness.substeps as usize)
+            .min(MAX_SUBSTEPS);
         let h = dt / substeps as f64;
         let live = self.parameters.live_parts();
         let line = &self.delay_line;

@@ -87,6 +87,9 @@ pub enum SetupError {
     /// A restored delay line is empty, non-finite, out of order or ahead of
     /// the state.
     InvalidDelayLine,
+    /// The explicit integrator cannot step the configuration stably within
+    /// [`MAX_SUBSTEPS`](crate::model::step_stiffness::MAX_SUBSTEPS) sub-steps.
+    TooStiff(crate::model::step_stiffness::TooStiff),
 }
 
 impl fmt::Display for SetupError {
@@ -99,6 +102,7 @@ impl fmt::Display for SetupError {
                 f,
                 "the neural delay line is empty, non-finite, out of time order or ahead of the state"
             ),
+            SetupError::TooStiff(e) => e.fmt(f),
         }
     }
 }

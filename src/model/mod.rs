@@ -26,6 +26,7 @@ pub mod parameters;
 pub mod segments;
 pub mod stability;
 pub mod state;
+pub mod step_stiffness;
 
 pub use arm::Arm;
 pub use error::{InputError, ParameterError, SetupError, StepError};
