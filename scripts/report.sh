@@ -29,4 +29,7 @@ if ((tune)); then
     echo "== tools/tune_pid.py (paper mode)"
     .venv/bin/python tools/tune_pid.py --mode paper
 fi
+mkdir -p results/report
+echo "== relaxed forearm (issue 11 point 3)"
+cargo run --release --quiet --example relaxed_forearm | tee results/report/relaxed_forearm.txt
 .venv/bin/python -m validation.report "${args[@]+"${args[@]}"}"

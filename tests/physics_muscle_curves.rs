@@ -250,3 +250,84 @@ fn outside_the_fitted_range_the_shoulder_paths_stay_physical() {
         }
     }
 }
+
+/// The relaxed forearm (every gain 0, no activation, upper arm hanging)
+/// released at rest from 1.2 rad comes to rest where MoBL's passive moment
+/// (shoulder 0) carries this model's forearm and hand weight, within
+/// 0.06 rad (it rested at 0.585 rad, 0.16 rad too flexed, before the
+/// muscles got MoBL's passive curves), and gets there as a lightly damped
+/// pendulum: at least three swings through the rest angle, each smaller.
+#[test]
+fn the_relaxed_forearm_rests_at_mobls_passive_equilibrium() {
+    use activearm::model::{ControllerMode, Inputs, Parameters, PidGains, GRAVITY};
+    let zero = PidGains {
+        kp: 0.0,
+        ki: 0.0,
+        kd: 0.0,
+    };
+    let p = Parameters {
+        controller_mode: ControllerMode::Paper,
+        controller_adapt_gains: false,
+        activation_dynamics_enabled: false,
+        neural_delay: 0.0,
+        pid_elbow: zero,
+        pid_forearm: zero,
+        elbow_angle_start: 1.2,
+        ..Parameters::default()
+    };
+    let mut arm = activearm::model::Arm::initialized(p, Inputs::holding(1.2, 0.0), 0.0).unwrap();
+    let weight_moment = arm.physics().segments.mass_moment * GRAVITY;
+    let mut angles = Vec::new();
+    common::run(&mut arm, 10.0, 1e-3, |a| {
+        angles.push(a.outputs().elbow_angle)
+    });
+    let rest = *angles.last().unwrap();
+    let table = DataTable::read("mobl_passive_elbow.csv");
+    let (elbow, shoulder, moment) = (
+        table.column("elbow_deg"),
+        table.column("shoulder_elv_deg"),
+        table.column("passive_moment_Nm"),
+    );
+    let curve: Vec<(f64, f64)> = table
+        .rows
+        .iter()
+        .filter(|r| r[shoulder] == 0.0)
+        .map(|r| {
+            let theta = r[elbow].to_radians();
+            (theta, r[moment] - weight_moment * theta.sin())
+        })
+        .collect();
+    let equilibrium = curve
+        .windows(2)
+        .find_map(|w| {
+            let ((t0, r0), (t1, r1)) = (w[0], w[1]);
+            (r0 >= 0.0 && r1 < 0.0).then(|| t0 + (t1 - t0) * r0 / (r0 - r1))
+        })
+        .expect("MoBL's passive moment balances the weight in range");
+    assert!(
+        (rest - equilibrium).abs() <= 0.06,
+        "rests at {rest:.3} rad, MoBL's passive equilibrium {equilibrium:.3} rad"
+    );
+    // Swings: the peaks' distances from rest between crossings of it.
+    let mut peaks = Vec::new();
+    let mut peak: f64 = 0.0;
+    for pair in angles.windows(2) {
+        let (a, b) = (pair[0] - rest, pair[1] - rest);
+        peak = peak.max(b.abs());
+        if a * b < 0.0 {
+            peaks.push(peak);
+            peak = 0.0;
+        }
+    }
+    let visible: Vec<f64> = peaks.into_iter().filter(|p| *p > 0.01).collect();
+    assert!(visible.len() >= 3, "swings {visible:?}");
+    // Each full swing (two half-swings on) smaller: the swing decays.
+    assert!(
+        visible.windows(3).all(|w| w[2] < w[0]),
+        "swings {visible:?}"
+    );
+    assert!(
+        *visible.last().unwrap() < 0.5 * visible[0],
+        "swings {visible:?}"
+    );
+}

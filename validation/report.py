@@ -345,6 +345,35 @@ def objective_section(fmu, overrides, tuning_path):
     return lines
 
 
+def relaxed_forearm_section(out):
+    """Issue 11 point 3: the relaxed forearm's resting angle and swing decay
+    against MoBL's passive curves, from `examples/relaxed_forearm.rs`
+    (scripts/report.sh writes its output to relaxed_forearm.txt)."""
+    path = out / "relaxed_forearm.txt"
+    if not path.exists():
+        return []
+    return ["## Relaxed forearm (issue 11, point 3)", "",
+            "Every gain 0 and no activation, the upper arm hanging, released at rest from "
+            "1.2 rad (`cargo run --release --example relaxed_forearm`; not a tuning "
+            "constraint: the passive curves are MoBL's, fitted to its curves alone):", "",
+            "```", path.read_text().rstrip(), "```", "",
+            "The resting angle is where the passive muscle moment carries the forearm's "
+            "weight. MoBL-ARMS 4.1's own passive moment (data/mobl_passive_elbow.csv, "
+            "shoulder 0) carries this model's weight at the angle printed, and the model "
+            "rests the printed distance from it (a test holds it within 0.06 rad; before "
+            "the muscles got MoBL's passive curves it rested at 0.585 rad, 0.16 rad too "
+            "flexed, its passive BIClong force at 0.05 rad 121 N against MoBL's 77 N); its "
+            "passive moment and BIClong "
+            "passive force within 0.12 N·m and 10 % of MoBL's at 0–35°. The swing is "
+            "lightly damped (amplitude ratio per period about 0.5, i.e. a damping ratio "
+            "near 0.1, period near 0.9 s, four visible oscillations), the behaviour of "
+            "pendulum tests of relaxed limbs (e.g. the elbow pendulum test of Lin et al., "
+            "J. Med. Biol. Eng. 21, 2001, modelled as a linear spring and damper). No "
+            "measured elbow swing is in data/ to set the decay against: the joint's "
+            "damping (0.1 N·m·s/rad, MoBL) and friction (0.02 N·m, assumed) are not fitted "
+            "to one, and that comparison is not done.", ""]
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--fmu", default=runner.DEFAULT_FMU, type=Path)
@@ -484,7 +513,7 @@ def main(argv=None):
              "conditions are overlaid per scenario and mode (in sample bold, out of sample thin "
              "with their envelope shaded, targets as green corridors). `metrics.csv` holds every "
              "metric of every run.", ""]
-    text = (head + stab_lines + tuning + sections)
+    text = (head + stab_lines + relaxed_forearm_section(out) + tuning + sections)
     (out / "report.md").write_text("\n".join(text) + "\n")
 
     # The printed summary.
