@@ -238,3 +238,26 @@ fn the_stiffest_accepted_configuration_is_resolved_by_sub_steps() {
         );
     }
 }
+
+#[test]
+fn a_restored_arm_keeps_its_sub_steps() {
+    // At 1 ms the default needs sub-steps; a snapshot restored continues
+    // exactly as the original (it would not without the count).
+    let p = Parameters {
+        solver_step_size: 1e-3,
+        ..Parameters::default()
+    };
+    let mut arm = Arm::initialized(p, Inputs::holding(0.2, 0.0), 0.0).unwrap();
+    assert!(arm.step_stiffness().substeps > 1);
+    arm.advance(0.1).unwrap();
+    let mut restored = Arm::from_snapshot(arm.snapshot()).unwrap();
+    assert_eq!(restored.step_stiffness(), arm.step_stiffness());
+    for copy in [&mut arm, &mut restored] {
+        copy.set_inputs(Inputs::holding(1.8, 0.3)).unwrap();
+        copy.advance(0.3).unwrap();
+    }
+    assert_eq!(arm.state(), restored.state());
+    let mut snapshot = arm.snapshot();
+    snapshot.step_stiffness.substeps = 0;
+    assert!(Arm::from_snapshot(snapshot).is_err());
+}

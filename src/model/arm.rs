@@ -411,13 +411,20 @@ impl Arm {
     }
 
     /// The sub-steps this configuration needs ([`step_stiffness::survey`]),
-    /// probed at rest at the start posture and at [`STIFFNESS_PROBES`] (the
+    /// probed holding the start posture and [`STIFFNESS_PROBES`] (the
     /// controller's loops saturate near the end of the range, which hides
-    /// their stiffness there), each as settled and with every active state
-    /// at 1 (the muscles' largest force–velocity damping).
+    /// their stiffness there) under the start inputs, each as settled and
+    /// with every active state at 1 (the muscles' largest force–velocity
+    /// damping). Holding, whatever the start inputs specify: a PID
+    /// saturated by a distant target would hide its stiffness (and the
+    /// count is remembered with the holding inputs' key).
     fn survey_step_stiffness(&self) -> Result<StepStiffness, SetupError> {
-        let mut arms = vec![self.clone()];
-        for &(elbow, forearm) in &STIFFNESS_PROBES {
+        let start = (
+            self.parameters.elbow_angle_start,
+            self.parameters.forearm_angle_start,
+        );
+        let mut arms = Vec::with_capacity(1 + STIFFNESS_PROBES.len());
+        for &(elbow, forearm) in std::iter::once(&start).chain(&STIFFNESS_PROBES) {
             let parameters = Parameters {
                 elbow_angle_start: elbow,
                 forearm_angle_start: forearm,
