@@ -180,12 +180,21 @@ fn configurations() -> Vec<(String, Parameters, f64)> {
 #[test]
 fn extremes_of_the_accepted_ranges_hold_still_or_are_refused() {
     let only = std::env::var("STIFFNESS_ONLY").ok();
-    for (label, parameters, cocontraction) in configurations() {
-        if only.as_ref().is_some_and(|o| !label.contains(o.as_str())) {
-            continue;
+    let todo: Vec<_> = configurations()
+        .into_iter()
+        .filter(|(label, _, _)| only.as_ref().map_or(true, |o| label.contains(o.as_str())))
+        .collect();
+    // Two threads (the CI machine has two cores); a failure in either fails the test.
+    let (first, second) = todo.split_at(todo.len() / 2);
+    std::thread::scope(|scope| {
+        for half in [first, second] {
+            scope.spawn(move || {
+                for (label, parameters, cocontraction) in half {
+                    check(label, parameters, *cocontraction);
+                }
+            });
         }
-        check(&label, &parameters, cocontraction);
-    }
+    });
 }
 
 /// The paper's PID straight on the active states (no activation dynamics,
