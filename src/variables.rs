@@ -8,7 +8,7 @@ use std::sync::OnceLock;
 
 use crate::model::parameters::ranges;
 use crate::model::{
-    inputs, ControllerMode, Inputs, MuscleId, Outputs, Parameters, State, MUSCLE_COUNT,
+    inputs, ArmSide, ControllerMode, Inputs, MuscleId, Outputs, Parameters, State, MUSCLE_COUNT,
 };
 
 /// FMI 2.0 causality.
@@ -51,6 +51,8 @@ pub struct BooleanAccess {
 pub struct EnumerationAccess {
     /// The FMI type name declared in TypeDefinitions.
     pub type_name: &'static str,
+    /// Its items: (value, name, description).
+    pub items: &'static [(i32, &'static str, &'static str)],
     pub get: fn(&Parameters) -> i32,
     /// Sets the value; false when it is not one of the items.
     pub set: fn(&mut Parameters, i32) -> bool,
@@ -97,6 +99,31 @@ pub const CONTROLLER_MODE_ITEMS: &[(i32, &str, &str)] = &[
         "voluntary servo on an internal model of the arm, its command delayed to the muscles, and reflex-like PID feedback (human.*)",
     ),
 ];
+
+/// Items of the `arm.side` enumeration: (value, name, description).
+pub const ARM_SIDE_ITEMS: &[(i32, &str, &str)] = &[
+    (1, "right", "the right arm"),
+    (
+        2,
+        "left",
+        "the left arm: the right arm's mirror image in the x-z plane (vectors' y and moments' x, z change sign; angles keep their anatomical meaning)",
+    ),
+];
+
+fn arm_side_value(side: ArmSide) -> i32 {
+    match side {
+        ArmSide::Right => 1,
+        ArmSide::Left => 2,
+    }
+}
+
+fn arm_side_from(value: i32) -> Option<ArmSide> {
+    match value {
+        1 => Some(ArmSide::Right),
+        2 => Some(ArmSide::Left),
+        _ => None,
+    }
+}
 
 fn controller_mode_value(mode: ControllerMode) -> i32 {
     match mode {
@@ -602,10 +629,29 @@ fn build() -> Vec<Variable> {
         Fixed,
         Kind::Enumeration(EnumerationAccess {
             type_name: "ControllerMode",
+            items: CONTROLLER_MODE_ITEMS,
             get: |p| controller_mode_value(p.controller_mode),
             set: |p, v| match controller_mode_from(v) {
                 Some(mode) => {
                     p.controller_mode = mode;
+                    true
+                }
+                None => false,
+            },
+        }),
+    );
+    t.push(
+        "arm.side",
+        "Which arm: right, or left (the right arm's mirror image in the x-z plane)",
+        Parameter,
+        Fixed,
+        Kind::Enumeration(EnumerationAccess {
+            type_name: "ArmSide",
+            items: ARM_SIDE_ITEMS,
+            get: |p| arm_side_value(p.arm_side),
+            set: |p, v| match arm_side_from(v) {
+                Some(side) => {
+                    p.arm_side = side;
                     true
                 }
                 None => false,

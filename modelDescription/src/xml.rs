@@ -3,9 +3,7 @@
 use std::io;
 
 use activearm::fmi::LOG_CATEGORIES;
-use activearm::variables::{
-    variables, Causality, Kind, Variability, Variable, CONTROLLER_MODE_ITEMS,
-};
+use activearm::variables::{variables, Causality, EnumerationAccess, Kind, Variability, Variable};
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 
@@ -120,38 +118,33 @@ fn write_unit_definitions(xml: &mut Xml) -> io::Result<()> {
     Ok(())
 }
 
-/// Names of the enumeration types the variables declare.
-fn enumeration_types() -> Vec<&'static str> {
-    let mut names: Vec<&'static str> = Vec::new();
+/// The enumeration types the variables declare, each once (by type name).
+fn enumeration_types() -> Vec<EnumerationAccess> {
+    let mut types: Vec<EnumerationAccess> = Vec::new();
     for v in variables() {
         if let Kind::Enumeration(e) = v.kind {
-            if !names.contains(&e.type_name) {
-                names.push(e.type_name);
+            if !types.iter().any(|t| t.type_name == e.type_name) {
+                types.push(e);
             }
         }
     }
-    names
+    types
 }
 
 fn write_type_definitions(xml: &mut Xml) -> io::Result<()> {
-    let names = enumeration_types();
-    // One enumeration exists (controller.mode); its items are the table's.
-    assert!(
-        names.len() <= 1,
-        "items are declared for one enumeration only"
-    );
-    if names.is_empty() {
+    let types = enumeration_types();
+    if types.is_empty() {
         return Ok(());
     }
     xml.create_element("TypeDefinitions")
         .write_inner_content(|xml| {
-            for name in &names {
+            for e in &types {
                 xml.create_element("SimpleType")
-                    .with_attribute(("name", *name))
+                    .with_attribute(("name", e.type_name))
                     .write_inner_content(|xml| {
                         xml.create_element("Enumeration")
                             .write_inner_content(|xml| {
-                                for (value, item, description) in CONTROLLER_MODE_ITEMS {
+                                for (value, item, description) in e.items {
                                     let value = value.to_string();
                                     xml.create_element("Item")
                                         .with_attributes([

@@ -637,12 +637,13 @@ impl Arm {
         MAX_EXCITATION_KNEE * self.parameters.human_max_excitation
     }
 
-    /// The external loads of the inputs.
+    /// The external loads of the inputs, in the model's (right-arm) frame.
     fn loads(&self) -> ExternalLoads {
+        let side = self.parameters.arm_side;
         ExternalLoads {
-            shoulder_acceleration: self.inputs.shoulder_acceleration,
-            hand_force: self.inputs.hand_force,
-            hand_moment: self.inputs.hand_moment,
+            shoulder_acceleration: side.vector(self.inputs.shoulder_acceleration),
+            hand_force: side.vector(self.inputs.hand_force),
+            hand_moment: side.moment(self.inputs.hand_moment),
         }
     }
 
@@ -1287,7 +1288,7 @@ impl Arm {
                 activation: active,
                 excitation,
                 force: arm.force,
-                hand_position: [hand.x, hand.y, hand.z],
+                hand_position: p.arm_side.vector([hand.x, hand.y, hand.z]),
                 controller_elbow_output: elbow_pid.output,
                 controller_forearm_output: forearm_pid.output,
                 elbow_muscle_moment: arm.elbow_muscle_moment,

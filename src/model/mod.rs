@@ -2,7 +2,8 @@
 //!
 //! Frames and signs (kept by the FMU interface):
 //! - World frame fixed to the upper arm's shoulder/torso: x forward, y left,
-//!   z up; gravity −9.81 m/s² along z. The model is a right arm.
+//!   z up; gravity −9.81 m/s² along z. The model is a right arm; a left
+//!   arm (`arm.side`) is its mirror image in the x–z plane ([`side`]).
 //! - `shoulder.flexion` rotates the upper arm about −y (0: hanging vertically).
 //! - Elbow flexion angle: 0 = full extension (forearm pointing down at the
 //!   default posture), positive = flexion (hand forward and up).
@@ -24,6 +25,7 @@ pub mod musculoskeletal;
 pub mod outputs;
 pub mod parameters;
 pub mod segments;
+pub mod side;
 pub mod stability;
 pub mod state;
 pub mod step_stiffness;
@@ -34,6 +36,7 @@ pub use inputs::Inputs;
 pub use muscle::{MuscleId, MUSCLE_COUNT};
 pub use outputs::Outputs;
 pub use parameters::{ControllerMode, Parameters, PidGains};
+pub use side::ArmSide;
 pub use state::State;
 
 /// Standard gravity (m/s²), ISO 80000-3.

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::controller::{PidOptions, ServoGains};
 use super::error::ParameterError;
+use super::side::ArmSide;
 use super::state::LiveParts;
 
 /// Gains of one PID element: output (1) per rad of error, per rad·s, per rad/s.
@@ -55,6 +56,8 @@ pub struct Parameters {
     pub pid_anti_windup: bool,
     /// `controller.mode`.
     pub controller_mode: ControllerMode,
+    /// `arm.side`: the right arm, or the left (its mirror image).
+    pub arm_side: ArmSide,
     /// `controller.adapt_gains`: at initialization, scale the mode's
     /// feedback gains when the linearised closed loop at the start posture
     /// would not decay (see `Arm::initialized`); false: use them as given.
@@ -127,6 +130,7 @@ impl Default for Parameters {
             pid_anti_windup: true,
             // The most human configuration is the default (issue 10).
             controller_mode: ControllerMode::Human,
+            arm_side: ArmSide::Right,
             controller_adapt_gains: true,
             human_max_excitation: 0.9,
             human_activation_tracking_time: 0.01,

@@ -23,3 +23,35 @@ def test_elbow_target_step_moves_the_arm_toward_it(fmu_path):
     assert np.all(np.abs(angle[time < 0.1] - 0.2) < 0.01), "the arm moved before the step"
     assert angle.max() > 0.2 + 0.8 * (1.2 - 0.2), "the arm did not approach the target"
     assert abs(angle[-1] - 1.2) < 0.1, f"final angle {angle[-1]} not near the target"
+
+
+def test_left_arm_is_the_mirror_image_with_fmpy(fmu_path, model_description):
+    """arm.side = 2 (left): a lateral hand load mirrored (y negated) and a
+    moment mirrored (x, z negated) give the right arm's angles exactly."""
+    side = next(v for v in model_description.modelVariables if v.name == "arm.side")
+    items = {t.name: {i.name: int(i.value) for i in t.items}
+             for t in model_description.typeDefinitions}
+    assert items[side.declaredType.name] == {"right": 1, "left": 2}
+    start = {"elbow.angle_start": 0.8, "forearm.angle_start": 0.2,
+             "elbow.target": 0.8, "forearm.target": 0.2}
+    names = ("hand.force.y", "hand.moment.x", "hand.moment.z")
+
+    def loads(force_y, moment_x, moment_z):
+        # The loads step on at 0.1 s (start values would be settled into).
+        rows = [(0.0, 0.0, 0.0, 0.0), (0.1, 0.0, 0.0, 0.0),
+                (0.1, force_y, moment_x, moment_z), (0.5, force_y, moment_x, moment_z)]
+        return np.array(rows, dtype=[("time", np.float64)] + [(n, np.float64) for n in names])
+
+    def run(side, signals):
+        return simulate_fmu(fmu_path, stop_time=0.5, output_interval=1e-3, input=signals,
+                            start_values={**start, "arm.side": side},
+                            output=["elbow.angle", "forearm.angle"])
+
+    right = run(1, loads(8.0, 0.1, 0.2))
+    left = run(2, loads(-8.0, -0.1, -0.2))
+    left_unmirrored = run(2, loads(8.0, 0.1, 0.2))
+    for name in ("elbow.angle", "forearm.angle"):
+        assert np.array_equal(right[name], left[name]), name
+    # The loads moved the arm, and the mirror is not a no-op.
+    assert abs(right["forearm.angle"][-1] - 0.2) > 1e-3
+    assert abs(left_unmirrored["forearm.angle"][-1] - right["forearm.angle"][-1]) > 1e-3
