@@ -31,7 +31,9 @@ bash scripts/package.sh
 section "pytest"
 .venv/bin/python -m pytest tests/python -q
 
-# Robustness (issue 5): the 64-instance stress test in release mode, a
+# Robustness (issue 5): the 64-instance stress test (in the dev profile,
+# which is optimized (opt-level 2) and keeps debug assertions and overflow
+# checks: as fast here as a release build, whose extra build took 2 min), a
 # bounded fuzz run of both targets (longer: bash scripts/fuzz.sh 600), and
 # the FMU under valgrind (all fmpy robustness tests: scripts/valgrind.sh --full).
 # Valgrind (single-threaded, the longest step, on its own unzipped copy of the
@@ -42,8 +44,8 @@ valgrind_log=$(mktemp)
 bash scripts/valgrind.sh >"$valgrind_log" 2>&1 &
 valgrind_pid=$!
 trap 'kill "$valgrind_pid" 2>/dev/null || true; rm -f "$valgrind_log"' EXIT
-section "stress (release)"
-cargo test --release -q --test robustness_stress -- --include-ignored --nocapture
+section "stress (64 instances x 10 s)"
+cargo test -q --test robustness_stress -- --include-ignored --nocapture
 section "fuzz"
 bash scripts/fuzz.sh "${FUZZ_SECONDS:-15}"
 section "valgrind (waiting for it)"

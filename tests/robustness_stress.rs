@@ -3,10 +3,11 @@
 //! thread. Instances share nothing, so any difference would be shared
 //! mutable state (or a data race) inside the FMU.
 //!
-//! 10 s of 64 instances takes minutes in a debug build, so the full run is
-//! `#[ignore]`d there and run by scripts/test.sh in release mode
-//! (`cargo test --release --test robustness_stress -- --include-ignored`);
-//! the debug build runs the same check on 16 instances for 0.25 s.
+//! 10 s of 64 instances takes about a minute (the dev profile is optimized,
+//! opt-level 2), so the full run is `#[ignore]`d in `cargo test` and run by
+//! scripts/test.sh on its own (`cargo test --test robustness_stress --
+//! --include-ignored`, with debug assertions and overflow checks on); the
+//! plain `cargo test` runs the same check on 16 instances for 0.25 s.
 
 mod fmi_common;
 
@@ -164,7 +165,7 @@ fn parallel_instances_equal_serial_ones_short() {
 }
 
 #[test]
-#[ignore = "10 s x 64 instances: run in release mode by scripts/test.sh"]
+#[ignore = "10 s x 64 instances: run on its own by scripts/test.sh"]
 fn parallel_instances_equal_serial_ones_10_s() {
     stress(INSTANCES, 10.0);
 }
