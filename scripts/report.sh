@@ -10,7 +10,8 @@
 # and out of sample (validation) separately. Also the relaxed forearm against
 # MoBL's passive equilibrium (examples/relaxed_forearm.rs) and the accuracy
 # of the solver step in every scenario and mode against a 100x finer step
-# (validation/convergence.py); report.md includes both.
+# (validation/convergence.py); report.md includes both, and every scenario in
+# human mode for each body.preset (issue 12).
 #
 # Nothing here needs results/tuning.json any more (it is shown when present).
 # --tune first re-runs tools/tune_pid.py on the paper's literal PID (mode
@@ -37,4 +38,4 @@ echo "== relaxed forearm (issue 11 point 3)"
 cargo run --release --quiet --example relaxed_forearm | tee results/report/relaxed_forearm.txt
 echo "== accuracy of the step in every scenario and mode (issue 11 point 5; a few minutes)"
 .venv/bin/python -m validation.convergence | head -1
-.venv/bin/python -m validation.report "${args[@]+"${args[@]}"}"
+.venv/bin/python -m validation.report --body-presets "${args[@]+"${args[@]}"}"

@@ -8,7 +8,8 @@ use std::sync::OnceLock;
 
 use crate::model::parameters::ranges;
 use crate::model::{
-    inputs, ArmSide, ControllerMode, Inputs, MuscleId, Outputs, Parameters, State, MUSCLE_COUNT,
+    inputs, ArmSide, BodyPreset, ControllerMode, Inputs, MuscleId, Outputs, Parameters, State,
+    MUSCLE_COUNT,
 };
 
 /// FMI 2.0 causality.
@@ -109,6 +110,31 @@ pub const ARM_SIDE_ITEMS: &[(i32, &str, &str)] = &[
         "the left arm: the right arm's mirror image in the x-z plane (vectors' y and moments' x, z change sign; angles keep their anatomical meaning)",
     ),
 ];
+
+/// Items of the `body.preset` enumeration: (value, name, description).
+pub const BODY_PRESET_ITEMS: &[(i32, &str, &str)] = &[
+    (1, "custom", "body.stature and body.mass as given (default: de Leva's 1996 male, 1.741 m, 73 kg, whose anatomy the model is)"),
+    (2, "female_5th", "5th-percentile female, 1.501 m, 49.0 kg (Hybrid III small female)"),
+    (3, "male_50th", "50th-percentile male, 1.753 m, 78.2 kg (Hybrid III mid-size male)"),
+    (4, "male_95th", "95th-percentile male, 1.88 m, 101.2 kg (Hybrid III large male)"),
+];
+
+const BODY_PRESETS: [BodyPreset; 4] = [
+    BodyPreset::Custom,
+    BodyPreset::Female5th,
+    BodyPreset::Male50th,
+    BodyPreset::Male95th,
+];
+
+fn body_preset_value(preset: BodyPreset) -> i32 {
+    let index = BODY_PRESETS.iter().position(|p| *p == preset).unwrap_or(0);
+    BODY_PRESET_ITEMS[index].0
+}
+
+fn body_preset_from(value: i32) -> Option<BodyPreset> {
+    let index = BODY_PRESET_ITEMS.iter().position(|item| item.0 == value)?;
+    Some(BODY_PRESETS[index])
+}
 
 fn arm_side_value(side: ArmSide) -> i32 {
     match side {
@@ -639,6 +665,40 @@ fn build() -> Vec<Variable> {
                 None => false,
             },
         }),
+    );
+    t.push(
+        "body.preset",
+        "Body size: custom (body.stature, body.mass) or a preset; segments and muscle paths scale with stature, masses and muscle forces with body mass",
+        Parameter,
+        Fixed,
+        Kind::Enumeration(EnumerationAccess {
+            type_name: "BodyPreset",
+            items: BODY_PRESET_ITEMS,
+            get: |p| body_preset_value(p.body_preset),
+            set: |p, v| match body_preset_from(v) {
+                Some(preset) => {
+                    p.body_preset = preset;
+                    true
+                }
+                None => false,
+            },
+        }),
+    );
+    t.parameter(
+        "body.stature",
+        "m",
+        ranges::BODY_STATURE,
+        "Stature with body.preset = custom: lengths (segments, muscle paths and moment arms, fibre lengths) scale with it",
+        |p| p.body_stature,
+        |p, v| p.body_stature = v,
+    );
+    t.parameter(
+        "body.mass",
+        "kg",
+        ranges::BODY_MASS,
+        "Body mass with body.preset = custom: segment masses and maximum isometric forces scale with it",
+        |p| p.body_mass,
+        |p, v| p.body_mass = v,
     );
     t.push(
         "arm.side",

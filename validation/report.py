@@ -374,6 +374,52 @@ def relaxed_forearm_section(out):
             "to one, and that comparison is not done.", ""]
 
 
+#: The body.preset items run by --body-presets: (value, label).
+BODY_PRESETS = ((2, "5th-percentile female (1.501 m, 49.0 kg)"),
+                (3, "50th-percentile male (1.753 m, 78.2 kg)"),
+                (4, "95th-percentile male (1.88 m, 101.2 kg)"))
+
+
+def body_presets_section(fmu, modes_config, overrides):
+    """Issue 12: every scenario and condition in human mode (the default) for
+    each body size preset; targets met per sample, and the misses. No
+    controller was tuned on another body size: every condition is out of
+    sample for the presets' sizes, whatever its sample for the reference."""
+    if not fmu.has("body.preset"):
+        return []
+    lines = ["## Body sizes (issue 12)", "",
+             "Every scenario and condition in human mode (the FMU's defaults) with "
+             "`body.preset` set; the scenarios' own sample labels are those of the reference "
+             "body (de Leva's 1.741 m, 73 kg male, the default), and nothing was tuned on the "
+             "presets.", "",
+             "| body | in-sample conditions: targets met | out-of-sample conditions: targets met |",
+             "|---|---|---|"]
+    misses = []
+    for value, label in BODY_PRESETS:
+        rows = []
+        for scenario in runner.load_scenarios():
+            runs, _ = runner.runs_of(fmu, scenario, modes_config, modes=["human"],
+                                     extra_parameters={**overrides, "body.preset": value})
+            runs_rows = [(run, analysis.evaluate(run)) for run in runs]
+            rows += [r for _, rr in runs_rows for r in rr]
+            rows += analysis.compare(scenario, runs_rows)
+        counted = [r for r in rows if r.ok is not None]
+        cells = []
+        for sample in runner.SAMPLES:
+            mine = [r for r in counted if r.sample == sample]
+            cells.append(f"{sum(r.ok for r in mine)} / {len(mine)}")
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+        misses += [(label, r) for r in counted if not r.ok]
+    lines.append("")
+    if misses:
+        lines += ["Targets not met:", ""]
+        lines += [f"- {label}: {r.scenario} ({r.variant or 'default'}, "
+                  f"{runner.SAMPLE_LABEL[r.sample]}): {r.item} {r.metric} = {r.formatted()} "
+                  f"(target {r.target})" for label, r in misses]
+        lines.append("")
+    return lines
+
+
 def convergence_section(out):
     """Issue 11 point 5: both angles against a 100× finer step in every
     scenario and mode (validation/convergence.py writes convergence.md)."""
@@ -400,6 +446,8 @@ def main(argv=None):
     parser.add_argument("--stability", choices=["full", "quick", "none"], default="full",
                         help="the stability grid: all of it (default), the quick subset, or none")
     parser.add_argument("--jobs", type=int, default=None, help="processes for the stability grid")
+    parser.add_argument("--body-presets", action="store_true",
+                        help="also run every scenario in human mode for each body.preset")
     parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                         help="override a parameter in every run (e.g. candidate gains)")
     args = parser.parse_args(argv)
@@ -436,6 +484,7 @@ def main(argv=None):
             all_rows += comparison_rows
             sections += scenario_section(scenario, runs_rows, comparison_rows, skipped,
                                          modes_config, out)
+        body_lines = body_presets_section(fmu, modes_config, overrides) if args.body_presets else []
     simulated = clock.time() - started
 
     stab_lines, stab_print = [], None
@@ -531,7 +580,7 @@ def main(argv=None):
              "conditions are overlaid per scenario and mode (in sample bold, out of sample thin "
              "with their envelope shaded, targets as green corridors). `metrics.csv` holds every "
              "metric of every run.", ""]
-    text = (head + stab_lines + relaxed_forearm_section(out) + convergence_section(out)
+    text = (head + stab_lines + body_lines + relaxed_forearm_section(out) + convergence_section(out)
             + tuning + sections)
     (out / "report.md").write_text("\n".join(text) + "\n")
 

@@ -152,6 +152,7 @@ fn enumeration_items_are_declared() {
             .collect();
         let expected: Vec<(i32, &str)> = activearm::variables::CONTROLLER_MODE_ITEMS
             .iter()
+            .chain(activearm::variables::BODY_PRESET_ITEMS)
             .chain(activearm::variables::ARM_SIDE_ITEMS)
             .map(|(value, name, _)| (*value, *name))
             .collect();

@@ -136,11 +136,14 @@ pub struct Physics {
 impl Physics {
     /// The cited anatomy, scaled and loaded as the parameters say.
     pub fn new(parameters: &Parameters) -> Self {
-        let muscles = muscles_at_shoulder_flexion(parameters.shoulder_flexion);
+        let body = parameters.body_scale();
+        let muscles =
+            muscles_at_shoulder_flexion(parameters.shoulder_flexion).map(|m| m.scaled(&body));
         Physics {
             muscles,
             paths: PathGeometry::new(&muscles),
-            segments: SegmentInertia::new(
+            segments: SegmentInertia::of_body(
+                &body,
                 parameters.segment_mass_scale,
                 parameters.hand_payload_mass,
             ),

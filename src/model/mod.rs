@@ -12,6 +12,7 @@
 
 pub mod activation;
 pub mod arm;
+pub mod body;
 pub mod controller;
 pub mod delay_line;
 pub mod dynamics;
@@ -31,6 +32,7 @@ pub mod state;
 pub mod step_stiffness;
 
 pub use arm::Arm;
+pub use body::BodyPreset;
 pub use error::{InputError, ParameterError, SetupError, StepError};
 pub use inputs::Inputs;
 pub use muscle::{MuscleId, MUSCLE_COUNT};

@@ -4,6 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::body::{BodyPreset, BodyScale, REFERENCE_BODY_MASS, REFERENCE_STATURE};
 use super::controller::{PidOptions, ServoGains};
 use super::error::ParameterError;
 use super::side::ArmSide;
@@ -58,6 +59,13 @@ pub struct Parameters {
     pub controller_mode: ControllerMode,
     /// `arm.side`: the right arm, or the left (its mirror image).
     pub arm_side: ArmSide,
+    /// `body.preset`: a body size, or [`BodyPreset::Custom`] for
+    /// `body.stature` and `body.mass`.
+    pub body_preset: BodyPreset,
+    /// `body.stature` (m), used with `body.preset` = custom.
+    pub body_stature: f64,
+    /// `body.mass` (kg), used with `body.preset` = custom.
+    pub body_mass: f64,
     /// `controller.adapt_gains`: at initialization, scale the mode's
     /// feedback gains when the linearised closed loop at the start posture
     /// would not decay (see `Arm::initialized`); false: use them as given.
@@ -131,6 +139,10 @@ impl Default for Parameters {
             // The most human configuration is the default (issue 10).
             controller_mode: ControllerMode::Human,
             arm_side: ArmSide::Right,
+            // The reference subject (de Leva 1996), whose anatomy this is.
+            body_preset: BodyPreset::Custom,
+            body_stature: REFERENCE_STATURE,
+            body_mass: REFERENCE_BODY_MASS,
             controller_adapt_gains: true,
             human_max_excitation: 0.9,
             human_activation_tracking_time: 0.01,
@@ -217,6 +229,10 @@ pub mod ranges {
     pub const NEURAL_DELAY: (f64, f64) = (0.0, 0.2);
     pub const MUSCLE_STRENGTH_SCALE: (f64, f64) = (0.0, 10.0);
     pub const SEGMENT_MASS_SCALE: (f64, f64) = (0.1, 10.0);
+    /// Adult statures and body masses: wider than the 1st-percentile
+    /// female to the 99th-percentile male (about 1.45–1.95 m, 40–130 kg).
+    pub const BODY_STATURE: (f64, f64) = (1.3, 2.2);
+    pub const BODY_MASS: (f64, f64) = (30.0, 200.0);
     /// Below, cost without accuracy gain; above, the stiff end stops are no
     /// longer resolved.
     pub const SOLVER_STEP_SIZE: (f64, f64) = (1.0e-6, 2.0e-3);
@@ -237,6 +253,19 @@ fn check(name: &'static str, value: f64, range: (f64, f64)) -> Result<(), Parame
 }
 
 impl Parameters {
+    /// Stature (m) and body mass (kg): the preset's, or the given ones.
+    pub fn body_size(&self) -> (f64, f64) {
+        self.body_preset
+            .size()
+            .unwrap_or((self.body_stature, self.body_mass))
+    }
+
+    /// The factors the body size scales the reference arm by.
+    pub fn body_scale(&self) -> BodyScale {
+        let (stature, mass) = self.body_size();
+        BodyScale::of(stature, mass)
+    }
+
     /// The feedback gains in force for the controller mode.
     pub fn feedback_gains(&self) -> (PidGains, PidGains) {
         match self.controller_mode {
@@ -343,6 +372,8 @@ impl Parameters {
             p.human_max_excitation,
             ranges::HUMAN_MAX_EXCITATION,
         )?;
+        check("body.stature", p.body_stature, ranges::BODY_STATURE)?;
+        check("body.mass", p.body_mass, ranges::BODY_MASS)?;
         check(
             "human.activation_tracking_time",
             p.human_activation_tracking_time,

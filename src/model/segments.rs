@@ -16,8 +16,10 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Body mass of the de Leva 1996 male subject (kg).
-pub const BODY_MASS: f64 = 73.0;
+use super::body::BodyScale;
+
+/// Body mass of the de Leva 1996 male subject (kg): the reference body.
+pub const BODY_MASS: f64 = super::body::REFERENCE_BODY_MASS;
 /// Forearm: mass fraction, length (m), CoM fraction from the elbow, radii of
 /// gyration (fraction of length) — de Leva 1996, Table 4, male.
 pub const FOREARM_MASS_FRACTION: f64 = 0.0162;
@@ -59,18 +61,27 @@ impl SegmentInertia {
     /// de Leva's male segments, masses scaled by `mass_scale`, with a point
     /// payload (kg) at the hand centre.
     pub fn new(mass_scale: f64, payload_mass: f64) -> Self {
-        let forearm_mass = FOREARM_MASS_FRACTION * BODY_MASS * mass_scale;
-        let hand_mass = HAND_MASS_FRACTION * BODY_MASS * mass_scale;
-        let forearm_com = FOREARM_COM_FRACTION * FOREARM_LENGTH;
-        let hand_com = FOREARM_LENGTH + HAND_COM_FRACTION * HAND_LENGTH;
+        SegmentInertia::of_body(&BodyScale::REFERENCE, mass_scale, payload_mass)
+    }
+
+    /// [`SegmentInertia::new`] for a body of another size: de Leva's
+    /// fractions of its body mass, his lengths times its length scale.
+    pub fn of_body(body: &BodyScale, mass_scale: f64, payload_mass: f64) -> Self {
+        let body_mass = BODY_MASS * body.mass;
+        let forearm_length = FOREARM_LENGTH * body.length;
+        let hand_length = HAND_LENGTH * body.length;
+        let forearm_mass = FOREARM_MASS_FRACTION * body_mass * mass_scale;
+        let hand_mass = HAND_MASS_FRACTION * body_mass * mass_scale;
+        let forearm_com = FOREARM_COM_FRACTION * forearm_length;
+        let hand_com = forearm_length + HAND_COM_FRACTION * hand_length;
         let forearm_elbow_inertia = forearm_mass
-            * ((FOREARM_GYRATION_TRANSVERSE * FOREARM_LENGTH).powi(2) + forearm_com.powi(2));
+            * ((FOREARM_GYRATION_TRANSVERSE * forearm_length).powi(2) + forearm_com.powi(2));
         // At neutral pronation (thumb up) the elbow axis is the hand's sagittal
         // (antero-posterior in anatomical position) axis; at ±90° its transverse one.
-        let hand_sagittal = hand_mass * (HAND_GYRATION_SAGITTAL * HAND_LENGTH).powi(2);
-        let hand_transverse = hand_mass * (HAND_GYRATION_TRANSVERSE * HAND_LENGTH).powi(2);
-        let hand_axial = hand_mass * (HAND_GYRATION_LONGITUDINAL * HAND_LENGTH).powi(2);
-        let forearm_axial = forearm_mass * (FOREARM_GYRATION_LONGITUDINAL * FOREARM_LENGTH).powi(2);
+        let hand_sagittal = hand_mass * (HAND_GYRATION_SAGITTAL * hand_length).powi(2);
+        let hand_transverse = hand_mass * (HAND_GYRATION_TRANSVERSE * hand_length).powi(2);
+        let hand_axial = hand_mass * (HAND_GYRATION_LONGITUDINAL * hand_length).powi(2);
+        let forearm_axial = forearm_mass * (FOREARM_GYRATION_LONGITUDINAL * forearm_length).powi(2);
         SegmentInertia {
             mass: forearm_mass + hand_mass + payload_mass,
             mass_moment: forearm_mass * forearm_com + (hand_mass + payload_mass) * hand_com,

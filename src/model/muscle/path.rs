@@ -225,6 +225,17 @@ impl MusclePath {
         }
     }
 
+    /// The same path with every length (and so every moment arm) times
+    /// `factor`: a body of another size (geometric similarity).
+    pub fn scaled(self, factor: f64) -> Self {
+        MusclePath {
+            length_constant: self.length_constant * factor,
+            polynomial: PathPolynomial {
+                coefficients: self.polynomial.coefficients.map(|c| c * factor),
+            },
+        }
+    }
+
     /// Length and moment arms at a pose.
     pub fn at_pose(&self, pose: &Pose) -> PathPoint {
         self.polynomial

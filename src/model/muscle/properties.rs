@@ -10,6 +10,7 @@ use super::path::MusclePath;
 use super::path_coefficients as fit;
 use super::shoulder_path::ShoulderPath;
 use super::{MuscleId, MUSCLE_COUNT};
+use crate::model::body::BodyScale;
 
 /// Maximum contraction velocity in optimal fibre lengths per second, the same
 /// for all muscles (Thelen 2003; OpenSim Thelen/Millard default, data/anatomy.md).
@@ -132,6 +133,24 @@ impl MuscleProperties {
     /// posture the muscle was built for.
     pub fn shoulder_moment_arm(&self) -> f64 {
         self.shoulder_moment_arm
+    }
+}
+
+impl MuscleProperties {
+    /// The muscle of a body of another size ([`crate::model::body`]): its
+    /// lengths (path, moment arms, optimal fibre, tendon slack; so v_max)
+    /// times `scale.length`, its maximum isometric force times `scale.mass`.
+    pub fn scaled(self, scale: &BodyScale) -> Self {
+        let mut muscle = MuscleProperties::new(
+            self.id,
+            self.max_isometric_force * scale.mass,
+            self.optimal_fiber_length * scale.length,
+            self.tendon_slack_length * scale.length,
+            self.pennation_angle,
+            self.path.scaled(scale.length),
+        );
+        muscle.shoulder_moment_arm = self.shoulder_moment_arm * scale.length;
+        muscle
     }
 }
 
