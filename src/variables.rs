@@ -486,6 +486,18 @@ fn build() -> Vec<Variable> {
         "Pronation PID signal, clamped to [-1, 1]",
         Output(|o| o.controller_forearm_output),
     );
+    t.output(
+        "elbow.muscle_moment",
+        "N.m",
+        "Net moment of the muscles about the elbow flexion axis (+ = flexing), active and passive",
+        Output(|o| o.elbow_muscle_moment),
+    );
+    t.output(
+        "forearm.muscle_moment",
+        "N.m",
+        "Net moment of the muscles about the forearm long axis (+ = pronating), active and passive",
+        Output(|o| o.forearm_muscle_moment),
+    );
 
     // ---- Parameters ----
     t.parameter(

@@ -8,7 +8,8 @@
 //! of both joints' moments (human mode), so it depends on both targets; with
 //! the direct setting (no activation dynamics, no neural delay) the active
 //! state and the tension follow the excitation at once, so they share its
-//! dependencies. The declaration is structural (the union over the
+//! dependencies, and so do the net muscle moments (sums of tension × moment
+//! arm). The declaration is structural (the union over the
 //! parameter values), hence valid for every one.
 
 use activearm::variables::{Causality, Kind, RealAccess, Variable};
@@ -24,6 +25,11 @@ pub fn direct_inputs(variable: &Variable) -> Vec<&'static str> {
         // mode's feedback gains.
         "controller.elbow.output" => return vec!["elbow.target", "cocontraction"],
         "controller.forearm.output" => return vec!["forearm.target", "cocontraction"],
+        // The sums of the muscles' tensions times their moment arms: the
+        // dependencies of the tensions.
+        "elbow.muscle_moment" | "forearm.muscle_moment" => {
+            return vec!["elbow.target", "forearm.target", "cocontraction"]
+        }
         _ => {}
     }
     let Kind::Real {

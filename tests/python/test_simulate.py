@@ -55,3 +55,23 @@ def test_left_arm_is_the_mirror_image_with_fmpy(fmu_path, model_description):
     # The loads moved the arm, and the mirror is not a no-op.
     assert abs(right["forearm.angle"][-1] - 0.2) > 1e-3
     assert abs(left_unmirrored["forearm.angle"][-1] - right["forearm.angle"][-1]) > 1e-3
+
+
+def test_net_muscle_moment_carries_the_payload_at_rest(make_instance):
+    """elbow.muscle_moment at rest after initialization: 1 kg more at the
+    hand needs m·g·d·sin θ more flexing moment (upper arm hanging, d the
+    hand's distance from the elbow, |hand.position|); pronation needs none."""
+    theta, g = 1.2, 9.80665
+    moments = []
+    for payload in (0.0, 1.0):
+        fmu = make_instance(f"payload{payload}")
+        fmu.start(parameters={"elbow.angle_start": theta, "hand.payload_mass": payload},
+                  inputs={"elbow.target": theta})
+        elbow, forearm, x, y, z = fmu.get(["elbow.muscle_moment", "forearm.muscle_moment",
+                                           "hand.position.x", "hand.position.y",
+                                           "hand.position.z"])
+        moments.append((elbow, forearm, np.sqrt(x * x + y * y + z * z)))
+    (m0, f0, d), (m1, f1, _) = moments
+    assert m0 > 0.5, "the forearm's own weight needs a flexing moment"
+    assert abs((m1 - m0) - 1.0 * g * d * np.sin(theta)) < 1e-3 * (m1 - m0)
+    assert abs(f1 - f0) < 1e-3
