@@ -40,6 +40,9 @@ pub enum RealAccess {
     MuscleOutput(fn(&Outputs) -> &[f64; MUSCLE_COUNT], usize),
 }
 
+/// Reads one output.
+type OutputGetter = fn(&Outputs) -> f64;
+
 /// How a Boolean variable is read and written (parameters only).
 #[derive(Clone, Copy)]
 pub struct BooleanAccess {
@@ -486,6 +489,32 @@ fn build() -> Vec<Variable> {
         "Pronation PID signal, clamped to [-1, 1]",
         Output(|o| o.controller_forearm_output),
     );
+    let reaction_force: [(&str, OutputGetter); 3] = [
+        ("x", |o| o.elbow_reaction_force[0]),
+        ("y", |o| o.elbow_reaction_force[1]),
+        ("z", |o| o.elbow_reaction_force[2]),
+    ];
+    for (axis, get) in reaction_force {
+        t.output(
+            &format!("elbow.reaction.force.{axis}"),
+            "N",
+            &format!("Force of the forearm, hand and muscles on the upper arm at the elbow centre, world frame, {axis}"),
+            Output(get),
+        );
+    }
+    let reaction_moment: [(&str, OutputGetter); 3] = [
+        ("x", |o| o.elbow_reaction_moment[0]),
+        ("y", |o| o.elbow_reaction_moment[1]),
+        ("z", |o| o.elbow_reaction_moment[2]),
+    ];
+    for (axis, get) in reaction_moment {
+        t.output(
+            &format!("elbow.reaction.moment.{axis}"),
+            "N.m",
+            &format!("Moment of the forearm, hand and muscles on the upper arm about the elbow centre, world frame, {axis}"),
+            Output(get),
+        );
+    }
     t.output(
         "elbow.muscle_moment",
         "N.m",

@@ -16,9 +16,13 @@ fn loads(force: [f64; 3], moment: [f64; 3], acceleration: [f64; 3]) -> Inputs {
     }
 }
 
-/// The angles and hand positions over 1 s from a hold at (0.8, 0.2) rad,
-/// with `inputs` applied from t = 0.1 s.
-fn run(side: ArmSide, inputs: Inputs) -> Vec<([f64; 4], [f64; 3])> {
+/// Per output step: (elbow angle, elbow velocity, pronation, pronation
+/// velocity), hand position, reaction force and reaction moment.
+type Sample = ([f64; 4], [f64; 3], [f64; 3], [f64; 3]);
+
+/// The samples over 1 s from a hold at (0.8, 0.2) rad, with `inputs`
+/// applied from t = 0.1 s.
+fn run(side: ArmSide, inputs: Inputs) -> Vec<Sample> {
     let p = Parameters {
         arm_side: side,
         elbow_angle_start: 0.8,
@@ -41,6 +45,8 @@ fn run(side: ArmSide, inputs: Inputs) -> Vec<([f64; 4], [f64; 3])> {
                 o.forearm_velocity,
             ],
             o.hand_position,
+            o.elbow_reaction_force,
+            o.elbow_reaction_moment,
         ));
     }
     trace
@@ -59,9 +65,14 @@ fn mirrored_loads_give_the_mirror_image() {
             mirror(acceleration),
         ),
     );
-    for ((r_angles, r_hand), (l_angles, l_hand)) in right.iter().zip(&left) {
-        assert_eq!(r_angles, l_angles);
-        assert_eq!(mirror(*r_hand), *l_hand);
+    let mirror_moment = |m: [f64; 3]| [-m[0], m[1], -m[2]];
+    for (r, l) in right.iter().zip(&left) {
+        assert_eq!(r.0, l.0);
+        assert_eq!(mirror(r.1), l.1);
+        // The loads on the upper arm mirror too: force as a vector, moment
+        // as a pseudo-vector.
+        assert_eq!(mirror(r.2), l.2);
+        assert_eq!(mirror_moment(r.3), l.3);
     }
     // The loads moved the arm (the comparison is not of two holds).
     let moved = (right.last().unwrap().0[2] - right[99].0[2]).abs();
@@ -75,7 +86,7 @@ fn the_same_lateral_load_turns_the_two_arms_apart() {
     let inputs = loads([0.0, 10.0, 0.0], [0.0, 0.0, 0.3], [0.0, 0.0, 0.0]);
     let right = run(ArmSide::Right, inputs);
     let left = run(ArmSide::Left, inputs);
-    let change = |t: &[([f64; 4], [f64; 3])]| t[200].0[2] - t[99].0[2];
+    let change = |t: &[Sample]| t[200].0[2] - t[99].0[2];
     let (r, l) = (change(&right), change(&left));
     assert!(r.abs() > 1e-3 && l.abs() > 1e-3, "{r} {l}");
     assert!(r * l < 0.0, "right {r}, left {l}");

@@ -14,6 +14,52 @@
 
 use activearm::variables::{Causality, Kind, RealAccess, Variable};
 
+/// What the elbow's angular acceleration reads at once (direct setting): the
+/// muscles (both targets, co-contraction) and the loads' generalised force
+/// about the flexion axis (hand force and upper-arm acceleration in the x–z
+/// plane, the hand moment about y).
+const ELBOW_ACCELERATION_INPUTS: [&str; 8] = [
+    "elbow.target",
+    "forearm.target",
+    "cocontraction",
+    "hand.force.x",
+    "hand.force.z",
+    "hand.moment.y",
+    "shoulder.acceleration.x",
+    "shoulder.acceleration.z",
+];
+
+/// The direct inputs of a reaction component (see `activearm::model::reaction`):
+/// - force x, z: the loads in the sagittal plane and the elbow's
+///   acceleration (the centre of mass moves in that plane), which reads the
+///   same inputs;
+/// - moment y, about the hinge axis: the muscles only (Euler's equation about
+///   it is the elbow's equation of motion: the loads cancel);
+/// - force y: the lateral hand force and upper-arm acceleration only;
+/// - moment x, z: the muscles about the pronation axis (in the x–z plane),
+///   and the hinge's constraint moment about n = p × f: the lateral hand
+///   force and upper-arm acceleration, the hand moment's x and z, and (the
+///   flat hand's product of inertia) the elbow's acceleration: every input.
+fn reaction_inputs(name: &str) -> Vec<&'static str> {
+    match name {
+        "elbow.reaction.force.x" | "elbow.reaction.force.z" => ELBOW_ACCELERATION_INPUTS.to_vec(),
+        // About the hinge axis only the muscles (and the passive joint) act:
+        // the loads' moments and the inertial ones cancel.
+        "elbow.reaction.moment.y" => vec!["elbow.target", "forearm.target", "cocontraction"],
+        "elbow.reaction.force.y" => vec!["hand.force.y", "shoulder.acceleration.y"],
+        _ => {
+            let mut all = ELBOW_ACCELERATION_INPUTS.to_vec();
+            all.extend([
+                "hand.force.y",
+                "hand.moment.x",
+                "hand.moment.z",
+                "shoulder.acceleration.y",
+            ]);
+            all
+        }
+    }
+}
+
 /// Names of the inputs the output `variable` depends on directly; empty for
 /// state-only outputs and for non-outputs.
 pub fn direct_inputs(variable: &Variable) -> Vec<&'static str> {
@@ -30,6 +76,10 @@ pub fn direct_inputs(variable: &Variable) -> Vec<&'static str> {
         "elbow.muscle_moment" | "forearm.muscle_moment" => {
             return vec!["elbow.target", "forearm.target", "cocontraction"]
         }
+        // The reaction balances the hand loads and the upper arm's
+        // acceleration at once, and the joints' accelerations (from the
+        // muscles and the loads; see `reaction_inputs`).
+        name if name.starts_with("elbow.reaction.") => return reaction_inputs(name),
         _ => {}
     }
     let Kind::Real {

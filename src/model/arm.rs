@@ -21,6 +21,7 @@ use super::muscle::{muscles_at_shoulder_flexion, MuscleProperties, PathGeometry,
 use super::musculoskeletal::{response, response_with, ExternalLoads, JointMotion, MuscleStates};
 use super::outputs::Outputs;
 use super::parameters::{ControllerMode, Parameters};
+use super::reaction::{elbow_reaction, ForearmMotion};
 use super::segments::SegmentInertia;
 use super::stability::analyse;
 use super::state::State;
@@ -1283,6 +1284,33 @@ impl Arm {
         if let Some(out) = report {
             let total_flexion = p.shoulder_flexion + state.elbow_angle;
             let hand = forearm_axis(total_flexion) * self.physics.segments.hand_distance;
+            let loads = self.loads();
+            let reaction = elbow_reaction(
+                &self.physics.segments,
+                &ForearmMotion {
+                    total_flexion,
+                    forearm_angle: state.forearm_angle,
+                    elbow_velocity: state.elbow_velocity,
+                    forearm_velocity: state.forearm_velocity,
+                    elbow_acceleration: arm.elbow_acceleration,
+                    forearm_acceleration: arm.forearm_acceleration,
+                },
+                (
+                    arm.elbow_muscle_moment
+                        + self
+                            .physics
+                            .elbow_joint
+                            .moment(state.elbow_angle, state.elbow_velocity),
+                    arm.forearm_muscle_moment
+                        + self
+                            .physics
+                            .forearm_joint
+                            .moment(state.forearm_angle, state.forearm_velocity),
+                ),
+                &loads.shoulder_acceleration,
+                &loads.hand_force,
+                &loads.hand_moment,
+            );
             *out = Outputs {
                 elbow_angle: state.elbow_angle,
                 elbow_velocity: state.elbow_velocity,
@@ -1296,6 +1324,8 @@ impl Arm {
                 controller_forearm_output: forearm_pid.output,
                 elbow_muscle_moment: arm.elbow_muscle_moment,
                 forearm_muscle_moment: arm.forearm_muscle_moment,
+                elbow_reaction_force: p.arm_side.vector(reaction.force),
+                elbow_reaction_moment: p.arm_side.moment(reaction.moment),
             };
         }
         (rate, command)

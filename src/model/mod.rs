@@ -25,6 +25,7 @@ pub mod muscle;
 pub mod musculoskeletal;
 pub mod outputs;
 pub mod parameters;
+pub mod reaction;
 pub mod segments;
 pub mod side;
 pub mod stability;

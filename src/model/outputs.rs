@@ -27,6 +27,11 @@ pub struct Outputs {
     /// Net muscle moments about the elbow and forearm axes (N·m).
     pub elbow_muscle_moment: f64,
     pub forearm_muscle_moment: f64,
+    /// `elbow.reaction.force.x/y/z` (N), `elbow.reaction.moment.x/y/z`
+    /// (N·m): the load of the forearm, hand and muscles on the upper arm at
+    /// the elbow centre, world frame ([`crate::model::reaction`]).
+    pub elbow_reaction_force: [f64; 3],
+    pub elbow_reaction_moment: [f64; 3],
 }
 
 impl Outputs {
@@ -48,6 +53,8 @@ impl Outputs {
             .chain(&self.excitation)
             .chain(&self.force)
             .chain(&self.hand_position)
+            .chain(&self.elbow_reaction_force)
+            .chain(&self.elbow_reaction_moment)
             .all(|v| v.is_finite())
     }
 }
