@@ -522,6 +522,12 @@ fn build() -> Vec<Variable> {
         Output(|o| o.elbow_muscle_moment),
     );
     t.output(
+        "shoulder.muscle_moment",
+        "N.m",
+        "Moment of the biarticular muscles (BIClong, BICshort, TRIlong) about the shoulder flexion axis (+ = flexing), on the upper arm relative to the torso; not in elbow.reaction.*",
+        Output(|o| o.shoulder_muscle_moment),
+    );
+    t.output(
         "forearm.muscle_moment",
         "N.m",
         "Net moment of the muscles about the forearm long axis (+ = pronating), active and passive",

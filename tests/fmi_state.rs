@@ -216,9 +216,7 @@ fn null_state_arguments_are_errors() {
     assert!(fmu.error_logged(&["argument serializedState is NULL"]));
 }
 
-/// A state at 1e-3 s with a velocity whose outputs are still finite (its
-/// square, in the reaction's centripetal force, is near the largest double)
-/// and that overflows in the next step.
+/// A state at 1e-3 s that restores and overflows in the next step.
 fn exploding() -> FmuState {
     let fmu = Fmu::initialized();
     fmu.run(0.0, 1);
@@ -226,8 +224,8 @@ fn exploding() -> FmuState {
     let mut decoded = fmu_state::deserialize(&serialize(&fmu, state)).unwrap();
     free_state(&fmu, state);
     let arm = decoded.arm.as_mut().unwrap();
-    arm.state.elbow_velocity = 1.2e154;
-    arm.anchor_state.elbow_velocity = 1.2e154;
+    arm.state.elbow_velocity = EXPLODING_ELBOW_VELOCITY;
+    arm.anchor_state.elbow_velocity = EXPLODING_ELBOW_VELOCITY;
     decoded
 }
 

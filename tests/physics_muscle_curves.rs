@@ -331,3 +331,38 @@ fn the_relaxed_forearm_rests_at_mobls_passive_equilibrium() {
         "swings {visible:?}"
     );
 }
+
+/// `shoulder.muscle_moment` is the biarticular muscles' tension times their
+/// shoulder moment arm (as MoBL gives it at the shoulder posture), and the
+/// one-joint muscles add nothing to it.
+#[test]
+fn the_shoulder_muscle_moment_is_the_biarticular_tensions_times_their_arms() {
+    use activearm::model::{Arm, Inputs, Parameters};
+    for shoulder in [0.0, 0.6, FRAC_PI_2] {
+        let p = Parameters {
+            shoulder_flexion: shoulder,
+            elbow_angle_start: 1.0,
+            ..Parameters::default()
+        };
+        let inputs = Inputs {
+            cocontraction: 0.2,
+            ..Inputs::holding(1.0, 0.0)
+        };
+        let mut arm = Arm::initialized(p, inputs, 0.0).unwrap();
+        arm.set_inputs(Inputs::holding(1.6, 0.3)).unwrap();
+        arm.advance(0.2).unwrap();
+        let o = arm.outputs();
+        let set = muscles_at_shoulder_flexion(shoulder);
+        let mut expected = 0.0;
+        for (m, tension) in set.iter().zip(o.force) {
+            let biarticular = matches!(
+                m.id(),
+                MuscleId::BIClong | MuscleId::BICshort | MuscleId::TRIlong
+            );
+            assert_eq!(m.shoulder_moment_arm() != 0.0, biarticular, "{:?}", m.id());
+            expected += tension * m.shoulder_moment_arm();
+        }
+        assert!(expected.abs() > 0.1, "shoulder {shoulder}: {expected}");
+        assert!((o.shoulder_muscle_moment - expected).abs() <= 1e-12 * expected.abs());
+    }
+}

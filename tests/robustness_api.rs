@@ -621,8 +621,8 @@ fn exploding_blob() -> &'static [u8] {
         fmu.run(START, 1);
         let mut decoded = fmu_state::deserialize(&state_blob(&fmu)).unwrap();
         let arm = decoded.arm.as_mut().unwrap();
-        arm.state.elbow_velocity = 1e300;
-        arm.anchor_state.elbow_velocity = 1e300;
+        arm.state.elbow_velocity = EXPLODING_ELBOW_VELOCITY;
+        arm.anchor_state.elbow_velocity = EXPLODING_ELBOW_VELOCITY;
         fmu_state::serialize(&decoded).unwrap()
     })
 }

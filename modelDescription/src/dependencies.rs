@@ -73,7 +73,7 @@ pub fn direct_inputs(variable: &Variable) -> Vec<&'static str> {
         "controller.forearm.output" => return vec!["forearm.target", "cocontraction"],
         // The sums of the muscles' tensions times their moment arms: the
         // dependencies of the tensions.
-        "elbow.muscle_moment" | "forearm.muscle_moment" => {
+        "elbow.muscle_moment" | "forearm.muscle_moment" | "shoulder.muscle_moment" => {
             return vec!["elbow.target", "forearm.target", "cocontraction"]
         }
         // The reaction balances the hand loads and the upper arm's

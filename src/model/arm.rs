@@ -1324,6 +1324,13 @@ impl Arm {
                 controller_forearm_output: forearm_pid.output,
                 elbow_muscle_moment: arm.elbow_muscle_moment,
                 forearm_muscle_moment: arm.forearm_muscle_moment,
+                shoulder_muscle_moment: self
+                    .physics
+                    .muscles()
+                    .iter()
+                    .zip(&arm.force)
+                    .map(|(muscle, tension)| tension * muscle.shoulder_moment_arm())
+                    .sum(),
                 elbow_reaction_force: p.arm_side.vector(reaction.force),
                 elbow_reaction_moment: p.arm_side.moment(reaction.moment),
             };

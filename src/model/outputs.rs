@@ -27,6 +27,10 @@ pub struct Outputs {
     /// Net muscle moments about the elbow and forearm axes (N·m).
     pub elbow_muscle_moment: f64,
     pub forearm_muscle_moment: f64,
+    /// `shoulder.muscle_moment` (N·m, + = flexing the shoulder): the
+    /// biarticular muscles' (BIClong, BICshort, TRIlong) moment about the
+    /// shoulder's flexion axis, which the elbow reaction does not carry.
+    pub shoulder_muscle_moment: f64,
     /// `elbow.reaction.force.x/y/z` (N), `elbow.reaction.moment.x/y/z`
     /// (N·m): the load of the forearm, hand and muscles on the upper arm at
     /// the elbow centre, world frame ([`crate::model::reaction`]).
@@ -46,6 +50,7 @@ impl Outputs {
             self.controller_forearm_output,
             self.elbow_muscle_moment,
             self.forearm_muscle_moment,
+            self.shoulder_muscle_moment,
         ];
         scalars
             .iter()

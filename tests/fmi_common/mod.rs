@@ -235,3 +235,9 @@ impl Fmu {
 pub fn bits(values: &[f64]) -> Vec<u64> {
     values.iter().map(|v| v.to_bits()).collect()
 }
+
+/// An elbow velocity (rad/s) to put into a restored state so that its next
+/// step overflows while its outputs are still finite (its square, in the
+/// elbow reaction's centripetal force, stays below the largest double): a
+/// state that restores and then fails its step.
+pub const EXPLODING_ELBOW_VELOCITY: f64 = 1.2e154;
