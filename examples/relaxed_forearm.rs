@@ -5,28 +5,14 @@
 //! own forearm + hand gravity moment) and MoBL's passive BIClong force.
 //! `cargo run --release --example relaxed_forearm`.
 
-use activearm::model::{Arm, ControllerMode, Inputs, MuscleId, Parameters, PidGains, GRAVITY};
+use activearm::model::{Arm, Inputs, MuscleId, Parameters, GRAVITY};
 
 const RELEASE: f64 = 1.2;
 const DURATION: f64 = 10.0;
 const STEP: f64 = 1e-3;
 
 fn relaxed(elbow_angle_start: f64) -> Arm {
-    let zero = PidGains {
-        kp: 0.0,
-        ki: 0.0,
-        kd: 0.0,
-    };
-    let p = Parameters {
-        controller_mode: ControllerMode::Paper,
-        controller_adapt_gains: false,
-        activation_dynamics_enabled: false,
-        neural_delay: 0.0,
-        pid_elbow: zero,
-        pid_forearm: zero,
-        elbow_angle_start,
-        ..Parameters::default()
-    };
+    let p = Parameters::relaxed(elbow_angle_start);
     Arm::initialized(p, Inputs::holding(elbow_angle_start, 0.0), 0.0).unwrap()
 }
 

@@ -259,22 +259,8 @@ fn outside_the_fitted_range_the_shoulder_paths_stay_physical() {
 /// pendulum: at least three swings through the rest angle, each smaller.
 #[test]
 fn the_relaxed_forearm_rests_at_mobls_passive_equilibrium() {
-    use activearm::model::{ControllerMode, Inputs, Parameters, PidGains, GRAVITY};
-    let zero = PidGains {
-        kp: 0.0,
-        ki: 0.0,
-        kd: 0.0,
-    };
-    let p = Parameters {
-        controller_mode: ControllerMode::Paper,
-        controller_adapt_gains: false,
-        activation_dynamics_enabled: false,
-        neural_delay: 0.0,
-        pid_elbow: zero,
-        pid_forearm: zero,
-        elbow_angle_start: 1.2,
-        ..Parameters::default()
-    };
+    use activearm::model::{Inputs, Parameters, GRAVITY};
+    let p = Parameters::relaxed(1.2);
     let mut arm = activearm::model::Arm::initialized(p, Inputs::holding(1.2, 0.0), 0.0).unwrap();
     let weight_moment = arm.physics().segments.mass_moment * GRAVITY;
     let mut angles = Vec::new();

@@ -253,6 +253,27 @@ fn check(name: &'static str, value: f64, range: (f64, f64)) -> Result<(), Parame
 }
 
 impl Parameters {
+    /// The relaxed forearm from `elbow_angle_start` (rad): the paper's
+    /// controller with every gain 0 and no activation dynamics or delay, so
+    /// every muscle has active state 0 and only passive forces act.
+    pub fn relaxed(elbow_angle_start: f64) -> Self {
+        let zero = PidGains {
+            kp: 0.0,
+            ki: 0.0,
+            kd: 0.0,
+        };
+        Parameters {
+            controller_mode: ControllerMode::Paper,
+            controller_adapt_gains: false,
+            activation_dynamics_enabled: false,
+            neural_delay: 0.0,
+            pid_elbow: zero,
+            pid_forearm: zero,
+            elbow_angle_start,
+            ..Parameters::default()
+        }
+    }
+
     /// Stature (m) and body mass (kg): the preset's, or the given ones.
     pub fn body_size(&self) -> (f64, f64) {
         self.body_preset
