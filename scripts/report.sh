@@ -37,5 +37,5 @@ mkdir -p results/report
 echo "== relaxed forearm (issue 11 point 3)"
 cargo run --release --quiet --example relaxed_forearm | tee results/report/relaxed_forearm.txt
 echo "== accuracy of the step in every scenario and mode (issue 11 point 5; a few minutes)"
-.venv/bin/python -m validation.convergence | head -1
+.venv/bin/python -m validation.convergence
 .venv/bin/python -m validation.report --body-presets "${args[@]+"${args[@]}"}"

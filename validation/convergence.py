@@ -82,8 +82,7 @@ def main(argv=None):
     summary = (f"Both angles within {LIMIT:g} rad of a run with a {args.factor:g}× finer "
                f"step: {met} of {len(done)} (scenario, mode) runs.")
     (out / "convergence.md").write_text(summary + "\n\n" + "\n".join(lines) + "\n")
-    print(summary)
-    print("\n".join(lines))
+    print(f"{summary} Table: {out / 'convergence.md'}")
 
 
 if __name__ == "__main__":
