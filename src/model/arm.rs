@@ -439,10 +439,12 @@ impl Arm {
                 forearm_target: forearm,
                 ..self.inputs
             };
-            let mut arm = Arm::new(parameters, inputs, self.start_time)?;
-            arm.feedback_scale = self.feedback_scale;
-            arm.settle();
-            arms.push(arm);
+            arms.push(Arm::with_feedback_scale(
+                parameters,
+                inputs,
+                self.start_time,
+                self.feedback_scale,
+            )?);
         }
         let mut probes = Vec::with_capacity(2 * arms.len());
         for arm in &arms {
@@ -902,10 +904,10 @@ impl Arm {
     fn integrate(&mut self, time: f64, state: &State, dt: f64) -> State {
         let (first_rate, command) = self.evaluate(time, state, &self.delay_line, None);
         self.delay_line.record(time, command);
+        // Both counts are at most MAX_SUBSTEPS.
         let substeps = self
             .stiff_substeps(state, dt)
-            .max(self.step_stiffness.substeps as usize)
-            .min(MAX_SUBSTEPS);
+            .max(self.step_stiffness.substeps as usize);
         let h = dt / substeps as f64;
         let live = self.parameters.live_parts();
         let line = &self.delay_line;
@@ -1268,13 +1270,14 @@ impl Arm {
 
         // The arm's motion under its muscles and the loads.
         let motion = state.joint_motion();
+        let loads = self.loads();
         let arm = response(
             &self.physics,
             p.muscle_strength_scale,
             p.shoulder_flexion,
             &motion,
             &active,
-            &self.loads(),
+            &loads,
         );
         rate.elbow_angle = state.elbow_velocity;
         rate.forearm_angle = state.forearm_velocity;
@@ -1284,7 +1287,6 @@ impl Arm {
         if let Some(out) = report {
             let total_flexion = p.shoulder_flexion + state.elbow_angle;
             let hand = forearm_axis(total_flexion) * self.physics.segments.hand_distance;
-            let loads = self.loads();
             let reaction = elbow_reaction(
                 &self.physics.segments,
                 &ForearmMotion {

@@ -15,7 +15,7 @@ pub fn forearm_axis(total_flexion: f64) -> Vector3<f64> {
 }
 
 /// d(forearm_axis)/dψ: the direction the hand moves as the elbow flexes.
-fn forearm_axis_derivative(total_flexion: f64) -> Vector3<f64> {
+pub fn forearm_axis_derivative(total_flexion: f64) -> Vector3<f64> {
     let (s, c) = total_flexion.sin_cos();
     Vector3::new(c, 0.0, s)
 }

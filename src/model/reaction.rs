@@ -27,7 +27,7 @@
 
 use nalgebra::Vector3;
 
-use super::dynamics::{forearm_axis, FLEXION_AXIS};
+use super::dynamics::{forearm_axis, forearm_axis_derivative, FLEXION_AXIS};
 use super::segments::SegmentInertia;
 use super::GRAVITY;
 
@@ -56,12 +56,12 @@ pub struct ForearmMotion {
 /// what the reaction's balance is tested against.
 pub fn momenta(segments: &SegmentInertia, motion: &ForearmMotion) -> ([f64; 3], [f64; 3]) {
     let frame = Frame::at(motion.total_flexion, motion.forearm_angle);
-    let centre_velocity = frame.axis_rate * (segments.mass_moment * motion.elbow_velocity);
+    let linear = frame.axis_rate * (segments.mass_moment * motion.elbow_velocity);
     let variation = segments.elbow_inertia_pronation_variation;
     let angular = frame.flexion * (segments.elbow_inertia_axisymmetric * motion.elbow_velocity)
         + frame.sagittal * (variation * frame.cos * motion.elbow_velocity)
         + frame.pronation * (segments.forearm_axial_inertia * motion.forearm_velocity);
-    (centre_velocity.into(), angular.into())
+    (linear.into(), angular.into())
 }
 
 /// The forearm's frame: flexion axis f, pronation axis p (wrist to elbow),
@@ -80,8 +80,7 @@ struct Frame {
 impl Frame {
     fn at(total_flexion: f64, forearm_angle: f64) -> Self {
         let axis = forearm_axis(total_flexion);
-        let (s, c) = total_flexion.sin_cos();
-        let axis_rate = Vector3::new(c, 0.0, s);
+        let axis_rate = forearm_axis_derivative(total_flexion);
         let pronation = -axis;
         let normal = pronation.cross(&FLEXION_AXIS);
         let (sin, cos) = forearm_angle.sin_cos();

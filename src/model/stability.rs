@@ -82,41 +82,27 @@ pub fn linearised_system(arm: &Arm) -> DMatrix<f64> {
         let (rate, command) = arm.evaluate(time, &s, &line, None);
         (rate.live_components(live), command.to_array())
     };
-    let step = |v: f64| PERTURBATION * v.abs().max(1.0);
-    let mut a = DMatrix::zeros(nx, nx);
-    let mut c = DMatrix::zeros(COMMAND_SIZE, nx);
-    for j in 0..nx {
-        let h = step(x0[j]);
-        let (mut plus, mut minus) = (x0.clone(), x0.clone());
-        plus[j] += h;
-        minus[j] -= h;
-        let ((fp, cp), (fm, cm)) = (evaluate(&plus, &z0), evaluate(&minus, &z0));
-        for i in 0..nx {
-            a[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
-        }
-        for i in 0..COMMAND_SIZE {
-            c[(i, j)] = (cp[i] - cm[i]) / (2.0 * h);
-        }
-    }
+    // One matrix over both outputs of f: the rates (rows of A) and the
+    // command sent (rows of C).
+    let joint = |x: &[f64]| {
+        let (rates, command) = evaluate(x, &z0);
+        [rates, command.to_vec()].concat()
+    };
+    let ac = central_jacobian(&x0, PERTURBATION, joint);
+    let a = ac.rows(0, nx).into_owned();
+    let c = ac.rows(nx, COMMAND_SIZE).into_owned();
     if delay <= 0.0 {
         // Without a delay the rates use the command at once: A says it all.
         return a;
     }
-    let mut b = DMatrix::zeros(nx, COMMAND_SIZE);
-    let mut d = DMatrix::zeros(COMMAND_SIZE, COMMAND_SIZE);
-    for j in 0..COMMAND_SIZE {
-        let h = step(z0[j]);
-        let (mut plus, mut minus) = (z0, z0);
-        plus[j] += h;
-        minus[j] -= h;
-        let ((fp, cp), (fm, cm)) = (evaluate(&x0, &plus), evaluate(&x0, &minus));
-        for i in 0..nx {
-            b[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
-        }
-        for i in 0..COMMAND_SIZE {
-            d[(i, j)] = (cp[i] - cm[i]) / (2.0 * h);
-        }
-    }
+    let delayed = |z: &[f64]| {
+        let z: [f64; COMMAND_SIZE] = z.try_into().expect("one value per channel");
+        let (rates, command) = evaluate(&x0, &z);
+        [rates, command.to_vec()].concat()
+    };
+    let bd = central_jacobian(&z0, PERTURBATION, delayed);
+    let b = bd.rows(0, nx).into_owned();
+    let d = bd.rows(nx, COMMAND_SIZE).into_owned();
 
     // Channels the loop uses: read by the rates or by the command.
     let used: Vec<usize> = (0..COMMAND_SIZE)
@@ -153,6 +139,24 @@ pub fn linearised_system(arm: &Arm) -> DMatrix<f64> {
         }
     }
     m
+}
+
+/// The Jacobian of `f` at `x0` by central differences, each component
+/// perturbed by `relative` × max(|x|, 1): row i, column j is ∂f_i/∂x_j.
+pub fn central_jacobian(x0: &[f64], relative: f64, f: impl Fn(&[f64]) -> Vec<f64>) -> DMatrix<f64> {
+    let mut jacobian: Option<DMatrix<f64>> = None;
+    for j in 0..x0.len() {
+        let h = relative * x0[j].abs().max(1.0);
+        let (mut plus, mut minus) = (x0.to_vec(), x0.to_vec());
+        plus[j] += h;
+        minus[j] -= h;
+        let (up, down) = (f(&plus), f(&minus));
+        let matrix = jacobian.get_or_insert_with(|| DMatrix::zeros(up.len(), x0.len()));
+        for i in 0..up.len() {
+            matrix[(i, j)] = (up[i] - down[i]) / (2.0 * h);
+        }
+    }
+    jacobian.unwrap_or_else(|| DMatrix::zeros(0, 0))
 }
 
 /// The stability of `arm`'s closed loop at its current (settled) state.

@@ -22,6 +22,7 @@ use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 use super::arm::Arm;
+use super::stability::central_jacobian;
 use super::state::State;
 
 /// Relative size of the finite-difference perturbations of the Jacobian.
@@ -64,24 +65,12 @@ pub fn rate_jacobian(arm: &Arm, state: &State) -> DMatrix<f64> {
     let time = arm.time();
     let line = arm.delay_line();
     let x0 = state.live_components(live);
-    let n = x0.len();
     let rates = |x: &[f64]| {
         let mut s = *state;
         s.set_live_components(live, x);
         arm.evaluate(time, &s, line, None).0.live_components(live)
     };
-    let mut jacobian = DMatrix::zeros(n, n);
-    for j in 0..n {
-        let h = PERTURBATION * x0[j].abs().max(1.0);
-        let (mut plus, mut minus) = (x0.clone(), x0.clone());
-        plus[j] += h;
-        minus[j] -= h;
-        let (up, down) = (rates(&plus), rates(&minus));
-        for i in 0..n {
-            jacobian[(i, j)] = (up[i] - down[i]) / (2.0 * h);
-        }
-    }
-    jacobian
+    central_jacobian(&x0, PERTURBATION, rates)
 }
 
 /// RK4's amplification matrix for the linear system ẋ = A·x and step `h`.

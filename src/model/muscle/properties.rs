@@ -134,9 +134,7 @@ impl MuscleProperties {
     pub fn shoulder_moment_arm(&self) -> f64 {
         self.shoulder_moment_arm
     }
-}
 
-impl MuscleProperties {
     /// The muscle of a body of another size ([`crate::model::body`]): its
     /// lengths (path, moment arms, optimal fibre, tendon slack; so v_max)
     /// times `scale.length`, its maximum isometric force times `scale.mass`.
