@@ -58,12 +58,12 @@ fn main() {
                                     activation_dynamics_enabled: true,
                                     elbow_angle_start: elbow,
                                     forearm_angle_start: pronation,
-                                    shoulder_flexion: shoulder,
                                     hand_payload_mass: payload,
                                     ..Parameters::default()
                                 };
                                 let inputs = Inputs {
                                     cocontraction,
+                                    shoulder_flexion: shoulder,
                                     ..Inputs::holding(elbow, pronation)
                                 };
                                 let arm = Arm::initialized(parameters, inputs, 0.0)

@@ -8,8 +8,8 @@ use std::sync::OnceLock;
 
 use crate::model::parameters::ranges;
 use crate::model::{
-    inputs, ArmSide, BodyPreset, ControllerMode, Inputs, MuscleId, Outputs, Parameters, State,
-    MUSCLE_COUNT,
+    inputs, upper_arm, ArmSide, BodyPreset, ControllerMode, Inputs, MuscleId, Outputs, Parameters,
+    State, MUSCLE_COUNT,
 };
 
 /// FMI 2.0 causality.
@@ -377,7 +377,7 @@ fn build() -> Vec<Variable> {
         "m/s2",
         -a,
         a,
-        "Acceleration of the upper arm from vehicle motion, world x (braking: negative)",
+        "Acceleration of the shoulder joint centre (the upper arm's origin) from vehicle motion, world x (braking: negative)",
         |i| i.shoulder_acceleration[0],
         |i, v| i.shoulder_acceleration[0] = v,
     );
@@ -386,7 +386,7 @@ fn build() -> Vec<Variable> {
         "m/s2",
         -a,
         a,
-        "Acceleration of the upper arm from vehicle motion, world y",
+        "Acceleration of the shoulder joint centre from vehicle motion, world y",
         |i| i.shoulder_acceleration[1],
         |i, v| i.shoulder_acceleration[1] = v,
     );
@@ -395,9 +395,40 @@ fn build() -> Vec<Variable> {
         "m/s2",
         -a,
         a,
-        "Acceleration of the upper arm from vehicle motion, world z",
+        "Acceleration of the shoulder joint centre from vehicle motion, world z",
         |i| i.shoulder_acceleration[2],
         |i, v| i.shoulder_acceleration[2] = v,
+    );
+    t.input(
+        "shoulder.flexion",
+        "rad",
+        ranges::SHOULDER_FLEXION.0,
+        ranges::SHOULDER_FLEXION.1,
+        "Upper-arm flexion about -y at the shoulder joint centre (0 = hanging vertically); continued between communication points with shoulder.flexion_velocity and shoulder.flexion_acceleration",
+        |i| i.shoulder_flexion,
+        |i, v| i.shoulder_flexion = v,
+    );
+    let (w, dw) = (
+        upper_arm::MAX_SHOULDER_FLEXION_VELOCITY,
+        upper_arm::MAX_SHOULDER_FLEXION_ACCELERATION,
+    );
+    t.input(
+        "shoulder.flexion_velocity",
+        "rad/s",
+        -w,
+        w,
+        "Rate of shoulder.flexion (its inertial effects and the biarticular muscles' speed)",
+        |i| i.shoulder_flexion_velocity,
+        |i, v| i.shoulder_flexion_velocity = v,
+    );
+    t.input(
+        "shoulder.flexion_acceleration",
+        "rad/s2",
+        -dw,
+        dw,
+        "Acceleration of shoulder.flexion (its inertial effects)",
+        |i| i.shoulder_flexion_acceleration,
+        |i, v| i.shoulder_flexion_acceleration = v,
     );
     t.input(
         "cocontraction",
@@ -614,14 +645,6 @@ fn build() -> Vec<Variable> {
         "Point mass held at the hand centre",
         |p| p.hand_payload_mass,
         |p, v| p.hand_payload_mass = v,
-    );
-    t.parameter(
-        "shoulder.flexion",
-        "rad",
-        ranges::SHOULDER_FLEXION,
-        "Upper-arm flexion about -y (0 = hanging vertically)",
-        |p| p.shoulder_flexion,
-        |p, v| p.shoulder_flexion = v,
     );
     t.boolean(
         "activation_dynamics.enabled",

@@ -23,8 +23,11 @@ fn holding(
     let (elbow, pronation, shoulder, payload) = posture;
     let mut p = Parameters::default();
     p.hand_payload_mass = payload;
-    p.shoulder_flexion = shoulder;
-    let arm = Arm::initialized(p.clone(), Inputs::holding(elbow, pronation), 0.0).unwrap();
+    let inputs = Inputs {
+        shoulder_flexion: shoulder,
+        ..Inputs::holding(elbow, pronation)
+    };
+    let arm = Arm::initialized(p.clone(), inputs, 0.0).unwrap();
     Allocation::new(
         arm.physics(),
         shoulder,
@@ -80,17 +83,20 @@ fn adapt_gains_scales_each_joint_where_one_factor_for_both_cannot_stabilise() {
     // factors that differ between the joints and a loop that decays.
     let mut p = Parameters::default();
     p.neural_delay = 0.025;
-    p.shoulder_flexion = std::f64::consts::FRAC_PI_2;
     p.hand_payload_mass = 2.0;
     p.elbow_angle_start = 0.7;
-    let arm = Arm::initialized(p.clone(), Inputs::holding(0.7, 0.0), 0.0).unwrap();
+    let raised = Inputs {
+        shoulder_flexion: std::f64::consts::FRAC_PI_2,
+        ..Inputs::holding(0.7, 0.0)
+    };
+    let arm = Arm::initialized(p.clone(), raised, 0.0).unwrap();
     let scale = arm.feedback_scale();
     assert!(scale.given_growth_rate > 0.0, "{scale:?}");
     assert!(scale.growth_rate < -1.0, "{scale:?}");
     assert_ne!(scale.elbow, scale.forearm, "{scale:?}");
     // Without adaptation the gains stay as given, and grow.
     p.controller_adapt_gains = false;
-    let given = Arm::initialized(p, Inputs::holding(0.7, 0.0), 0.0).unwrap();
+    let given = Arm::initialized(p, raised, 0.0).unwrap();
     assert!(given.feedback_scale().is_given());
     assert!(given.feedback_scale().growth_rate > 0.0);
 }
@@ -162,10 +168,10 @@ fn a_hold_near_the_reserve_with_cocontraction_is_stable() {
         let mut p = Parameters::default();
         p.elbow_angle_start = 1.7;
         p.forearm_angle_start = 1.0;
-        p.shoulder_flexion = std::f64::consts::FRAC_PI_2;
         p.controller_adapt_gains = false;
         let inputs = Inputs {
             cocontraction,
+            shoulder_flexion: std::f64::consts::FRAC_PI_2,
             ..Inputs::holding(1.7, 1.0)
         };
         let arm = Arm::initialized(p, inputs, 0.0).unwrap();

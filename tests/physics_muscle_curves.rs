@@ -326,16 +326,20 @@ fn the_shoulder_muscle_moment_is_the_biarticular_tensions_times_their_arms() {
     use activearm::model::{Arm, Inputs, Parameters};
     for shoulder in [0.0, 0.6, FRAC_PI_2] {
         let p = Parameters {
-            shoulder_flexion: shoulder,
             elbow_angle_start: 1.0,
             ..Parameters::default()
         };
         let inputs = Inputs {
             cocontraction: 0.2,
+            shoulder_flexion: shoulder,
             ..Inputs::holding(1.0, 0.0)
         };
         let mut arm = Arm::initialized(p, inputs, 0.0).unwrap();
-        arm.set_inputs(Inputs::holding(1.6, 0.3)).unwrap();
+        arm.set_inputs(Inputs {
+            shoulder_flexion: shoulder,
+            ..Inputs::holding(1.6, 0.3)
+        })
+        .unwrap();
         arm.advance(0.2).unwrap();
         let o = arm.outputs();
         let set = muscles_at_shoulder_flexion(shoulder);

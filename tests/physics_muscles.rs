@@ -7,11 +7,14 @@ mod common;
 
 use common::DataTable;
 
+use activearm::model::body::BodyScale;
 use activearm::model::controller::MUSCLE_ROLES;
 use activearm::model::joint::{ELBOW_RANGE, PRONATION_RANGE};
 use activearm::model::muscle::{
-    muscle_force, muscles, MuscleId, MusclePath, MuscleProperties, PathGeometry, Pose,
+    muscle_force, muscles, muscles_at_shoulder_flexion, MuscleId, MusclePath, MuscleProperties,
+    PathGeometry, PathPoint, Pose,
 };
+use activearm::model::upper_arm::UpperArmMotion;
 
 /// A deterministic spread of poses over the full range of motion.
 fn sampled_poses(count: usize) -> Vec<(f64, f64)> {
@@ -59,13 +62,48 @@ fn moment_arms_are_minus_the_length_gradient() {
     }
 }
 
-/// The nine paths evaluated together equal each muscle's own path, bit for bit.
+/// The nine paths evaluated together equal each muscle's own path, bit for
+/// bit, at the shoulder posture the paths were taken at.
 fn assert_geometry_matches(set: &[MuscleProperties; 9]) {
     let geometry = PathGeometry::new(set);
     for (elbow, forearm) in sampled_poses(200) {
-        let together = geometry.at_pose(&Pose::new(elbow, forearm));
-        for (muscle, at) in set.iter().zip(together) {
-            assert_eq!(at, muscle.path().at(elbow, forearm), "{:?}", muscle.id());
+        for muscle in set {
+            let shoulder = muscle.path_shoulder_flexion();
+            let together =
+                geometry.at_pose(&Pose::new(elbow, forearm), shoulder)[muscle.id().index()];
+            let own = PathPoint {
+                shoulder_moment_arm: muscle.shoulder_moment_arm(),
+                ..muscle.path().at(elbow, forearm)
+            };
+            assert_eq!(together, own, "{:?}", muscle.id());
+        }
+    }
+}
+
+#[test]
+fn the_paths_follow_a_moving_shoulder_as_the_muscles_taken_there() {
+    // The arm's paths are taken with the upper arm hanging; at another
+    // shoulder flexion they equal the muscle set taken at it (the
+    // biarticular muscles' length change and shoulder moment arm), for a
+    // scaled body too.
+    let body = BodyScale::of(1.6, 60.0);
+    let hanging = muscles().map(|m| m.scaled(&body));
+    let geometry = PathGeometry::new(&hanging);
+    for shoulder in [-1.0, 0.0, 0.4, 1.2, FRAC_PI_2, 2.5] {
+        let taken = muscles_at_shoulder_flexion(shoulder).map(|m| m.scaled(&body));
+        for (elbow, forearm) in sampled_poses(20) {
+            let moving = geometry.at_pose(&Pose::new(elbow, forearm), shoulder);
+            for (muscle, at) in taken.iter().zip(moving) {
+                let expected = muscle.path().at(elbow, forearm);
+                assert!(
+                    (at.length - expected.length).abs() < 1e-15,
+                    "{:?} at shoulder {shoulder}",
+                    muscle.id()
+                );
+                assert_eq!(at.elbow_moment_arm, expected.elbow_moment_arm);
+                assert_eq!(at.forearm_moment_arm, expected.forearm_moment_arm);
+                assert_eq!(at.shoulder_moment_arm, muscle.shoulder_moment_arm());
+            }
         }
     }
 }
@@ -326,10 +364,15 @@ fn the_response_with_shared_muscle_states_is_the_response() {
         };
         let active: [f64; activearm::model::MUSCLE_COUNT] =
             std::array::from_fn(|m| level * (m as f64 + 1.0) / 9.0);
-        let muscles = MuscleStates::new(physics, 1.3, &motion);
+        let upper_arm = UpperArmMotion {
+            flexion: 0.4,
+            flexion_velocity: 0.7,
+            flexion_acceleration: -3.0,
+        };
+        let muscles = MuscleStates::new(physics, 1.3, &upper_arm, &motion);
         assert_eq!(
-            response_with(physics, 0.4, &motion, &muscles, &active, &loads),
-            response(physics, 1.3, 0.4, &motion, &active, &loads)
+            response_with(physics, &upper_arm, &motion, &muscles, &active, &loads),
+            response(physics, 1.3, &upper_arm, &motion, &active, &loads)
         );
     }
 }

@@ -9,14 +9,13 @@ use std::f64::consts::FRAC_PI_2;
 use activearm::model::joint::PassiveJoint;
 use activearm::model::segments::SegmentInertia;
 use activearm::model::{Arm, GRAVITY};
-use common::{arm, passive_parameters, run};
+use common::{arm_with_shoulder, passive_parameters, run};
 
 /// Upper arm pointing backwards, so the forearm hangs at elbow 90°, mid-range.
 fn hanging_at_90() -> Arm {
     let mut p = passive_parameters();
-    p.shoulder_flexion = -FRAC_PI_2;
     p.elbow_angle_start = FRAC_PI_2 + 0.2;
-    arm(p)
+    arm_with_shoulder(p, -FRAC_PI_2)
 }
 
 #[test]
@@ -75,9 +74,8 @@ fn swing_decays_with_damping_and_friction() {
 #[test]
 fn energy_is_conserved_without_dissipation_in_a_two_dof_swing() {
     let mut p = passive_parameters();
-    p.shoulder_flexion = -FRAC_PI_2;
     p.elbow_angle_start = FRAC_PI_2 + 0.6;
-    let mut arm = arm(p);
+    let mut arm = arm_with_shoulder(p, -FRAC_PI_2);
     let lossless = |joint: PassiveJoint| PassiveJoint {
         damping: 0.0,
         friction_moment: 0.0,

@@ -28,7 +28,11 @@ const OVERVIEW: &[&str] = &[
 
 const FRAMES: &[&str] = &[
     "World frame fixed to the shoulder/torso: x forward, y left, z up; gravity along -z.",
-    "A right arm. shoulder.flexion rotates the upper arm about -y (0: hanging vertically).",
+    "A right arm. shoulder.flexion rotates the upper arm about -y at the shoulder joint \
+     centre (0: hanging vertically); it is an input, continued between communication \
+     points with shoulder.flexion_velocity and shoulder.flexion_acceleration, and the \
+     elbow centre moves with it (upper arm length: de Leva 1996). shoulder.acceleration \
+     is the shoulder joint centre's.",
     "Elbow flexion angle: 0 = full extension, positive = flexion (hand forward and up).",
     "Pronation angle about the forearm long axis: 0 = neutral (thumb up at 90 deg elbow \
      flexion), positive = pronation, negative = supination.",

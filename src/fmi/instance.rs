@@ -207,7 +207,7 @@ impl Instance {
             saturated.join(", "),
             p.elbow_angle_start,
             p.forearm_angle_start,
-            p.shoulder_flexion,
+            inputs.shoulder_flexion,
             p.hand_payload_mass,
             inputs.cocontraction
         ))

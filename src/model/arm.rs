@@ -17,15 +17,16 @@ use super::gain_memo;
 use super::inputs::Inputs;
 use super::integrator::{next_step_end, rk4_step_from};
 use super::joint::PassiveJoint;
-use super::muscle::{muscles_at_shoulder_flexion, MuscleProperties, PathGeometry, MUSCLE_COUNT};
+use super::muscle::{muscles, MuscleProperties, PathGeometry, MUSCLE_COUNT};
 use super::musculoskeletal::{response, response_with, ExternalLoads, JointMotion, MuscleStates};
 use super::outputs::Outputs;
-use super::parameters::{ControllerMode, Parameters};
+use super::parameters::{ranges, ControllerMode, Parameters};
 use super::reaction::{elbow_reaction, ForearmMotion};
 use super::segments::SegmentInertia;
 use super::stability::analyse;
 use super::state::State;
 use super::step_stiffness::{self, StepStiffness};
+use super::upper_arm::UpperArmMotion;
 
 /// The slowest decay (1/s) of the linearised closed loop at the start
 /// posture for which the given feedback gains are kept: 1 1/s, so that a
@@ -122,7 +123,8 @@ const MAX_SUBSTEPS: usize = step_stiffness::MAX_SUBSTEPS as usize;
 const STIFFNESS_PROBES: [(f64, f64); 2] = [(1.2, 0.0), (0.4, -1.0)];
 
 /// The physical constants of one arm, derived from its parameters (the
-/// biarticular muscles at its `shoulder.flexion`).
+/// muscles' paths taken with the upper arm hanging; the biarticular ones
+/// follow `shoulder.flexion` as it moves, in [`PathGeometry`]).
 #[derive(Debug, Clone)]
 pub struct Physics {
     /// The muscles, and their paths evaluated together (built from them):
@@ -138,8 +140,7 @@ impl Physics {
     /// The cited anatomy, scaled and loaded as the parameters say.
     pub fn new(parameters: &Parameters) -> Self {
         let body = parameters.body_scale();
-        let muscles =
-            muscles_at_shoulder_flexion(parameters.shoulder_flexion).map(|m| m.scaled(&body));
+        let muscles = muscles().map(|m| m.scaled(&body));
         Physics {
             muscles,
             paths: PathGeometry::new(&muscles),
@@ -175,6 +176,7 @@ pub struct ArmSnapshot {
     pub time: f64,
     pub anchor_state: State,
     pub anchor_time: f64,
+    pub inputs_time: f64,
     pub delay_line: DelayLine,
     pub feedback_scale: FeedbackScale,
     pub step_stiffness: StepStiffness,
@@ -273,6 +275,9 @@ pub struct Arm {
     /// the trajectory.
     anchor_state: State,
     anchor_time: f64,
+    /// When the inputs were last set: the upper arm's motion continues
+    /// from there ([`UpperArmMotion::after`]).
+    inputs_time: f64,
     /// The controller's commands of the last neural delay, recorded at the
     /// start of every internal step.
     delay_line: DelayLine,
@@ -305,6 +310,7 @@ impl Arm {
             time: start_time,
             anchor_state: State::zero(),
             anchor_time: start_time,
+            inputs_time: start_time,
             delay_line: DelayLine::settled(start_time, Command::default(), capacity),
             feedback_scale: FeedbackScale::GIVEN,
             step_stiffness: StepStiffness::NONE,
@@ -588,11 +594,12 @@ impl Arm {
     ) -> (f64, f64) {
         let p = &self.parameters;
         let loads = self.loads();
+        let upper_arm = self.upper_arm_at(self.time);
         let accelerations = |outputs: (f64, f64)| {
             let r = response(
                 &self.physics,
                 p.muscle_strength_scale,
-                p.shoulder_flexion,
+                &upper_arm,
                 rest,
                 &command(outputs),
                 &loads,
@@ -629,7 +636,7 @@ impl Arm {
         let p = &self.parameters;
         Allocation::new(
             &self.physics,
-            p.shoulder_flexion,
+            self.upper_arm_at(self.time).flexion,
             p.muscle_strength_scale,
             self.inputs.cocontraction,
             self.reserve_limit(),
@@ -641,6 +648,13 @@ impl Arm {
     /// Width of the voluntary command's soft limit.
     fn knee(&self) -> f64 {
         MAX_EXCITATION_KNEE * self.parameters.human_max_excitation
+    }
+
+    /// The upper arm's motion at `time`: as set, continued from when it was.
+    pub fn upper_arm_at(&self, time: f64) -> UpperArmMotion {
+        self.inputs
+            .upper_arm()
+            .after(time - self.inputs_time, ranges::SHOULDER_FLEXION)
     }
 
     /// The external loads of the inputs, in the model's (right-arm) frame.
@@ -703,7 +717,9 @@ impl Arm {
             && snapshot.time.is_finite()
             && snapshot.start_time.is_finite()
             && snapshot.anchor_state.is_finite()
-            && snapshot.anchor_time.is_finite())
+            && snapshot.anchor_time.is_finite()
+            && snapshot.inputs_time.is_finite()
+            && snapshot.inputs_time <= snapshot.time)
         {
             return Err(SetupError::NonFiniteState);
         }
@@ -720,6 +736,7 @@ impl Arm {
         arm.time = snapshot.time;
         arm.anchor_state = snapshot.anchor_state;
         arm.anchor_time = snapshot.anchor_time;
+        arm.inputs_time = snapshot.inputs_time;
         arm.delay_line = snapshot.delay_line;
         arm.invalidate_outputs();
         arm.check_finite()?;
@@ -736,6 +753,7 @@ impl Arm {
             time: self.time,
             anchor_state: self.anchor_state,
             anchor_time: self.anchor_time,
+            inputs_time: self.inputs_time,
             delay_line: self.delay_line.clone(),
             feedback_scale: self.feedback_scale,
             step_stiffness: self.step_stiffness,
@@ -789,6 +807,7 @@ impl Arm {
             // New inputs act from now on: the trajectory restarts here.
             self.mark_restart();
             self.inputs = inputs;
+            self.inputs_time = self.time;
             self.invalidate_outputs();
         }
         Ok(())
@@ -978,8 +997,10 @@ impl Arm {
             s.forearm_angle,
             s.elbow_velocity,
             s.forearm_velocity,
-        ) + gravity_energy(segments, self.parameters.shoulder_flexion + s.elbow_angle)
-            + self.physics.elbow_joint.end_stop_energy(s.elbow_angle)
+        ) + gravity_energy(
+            segments,
+            self.upper_arm_at(self.time).flexion + s.elbow_angle,
+        ) + self.physics.elbow_joint.end_stop_energy(s.elbow_angle)
             + self.physics.forearm_joint.end_stop_energy(s.forearm_angle)
     }
 
@@ -1005,9 +1026,12 @@ impl Arm {
     /// accelerations, turned by the internal model into active states, and
     /// into the excitations that bring the model's active states there
     /// (inverted activation dynamics), softly limited.
+    /// The internal model knows the upper arm's posture, `shoulder_flexion`
+    /// (rad), not the inertial loads of its motion.
     fn voluntary_command(
         &self,
         state: &State,
+        shoulder_flexion: f64,
         rate: &mut State,
     ) -> ([f64; MUSCLE_COUNT], [f64; MUSCLE_COUNT], Allocation) {
         let p = &self.parameters;
@@ -1018,7 +1042,8 @@ impl Arm {
         let reserve = self.reserve_limit();
         // The model's muscles at its pose and speed, for both its response
         // and its allocation.
-        let muscles = MuscleStates::new(&self.physics, p.muscle_strength_scale, &motion);
+        let posture = UpperArmMotion::held(shoulder_flexion);
+        let muscles = MuscleStates::new(&self.physics, p.muscle_strength_scale, &posture, &motion);
         let servo = |accelerations: (f64, f64)| -> Allocation {
             let input = |target, estimate, angle, velocity, acceleration| ServoInput {
                 target,
@@ -1051,7 +1076,7 @@ impl Arm {
             );
             Allocation::with_muscles(
                 &self.physics,
-                p.shoulder_flexion,
+                shoulder_flexion,
                 self.inputs.cocontraction,
                 reserve,
                 &DesiredMotion {
@@ -1071,7 +1096,7 @@ impl Arm {
         let model_response = |active: &[f64; MUSCLE_COUNT]| {
             response_with(
                 &self.physics,
-                p.shoulder_flexion,
+                &posture,
                 &motion,
                 &muscles,
                 active,
@@ -1154,6 +1179,7 @@ impl Arm {
     ) -> (State, Command) {
         let p = &self.parameters;
         let mut rate = State::zero();
+        let upper_arm = self.upper_arm_at(time);
         let delay = p.neural_delay;
         let delayed = (delay > 0.0).then(|| match side {
             Side::Right => line.at(time, delay),
@@ -1175,7 +1201,8 @@ impl Arm {
                 )
             }
             ControllerMode::Human => {
-                let (voluntary, wanted, allocation) = self.voluntary_command(state, &mut rate);
+                let (voluntary, wanted, allocation) =
+                    self.voluntary_command(state, upper_arm.flexion, &mut rate);
                 let m = &state.model;
                 let (angles, velocities) = match &delayed {
                     Some(c) => (c.model_angles, c.model_velocities),
@@ -1274,7 +1301,7 @@ impl Arm {
         let arm = response(
             &self.physics,
             p.muscle_strength_scale,
-            p.shoulder_flexion,
+            &upper_arm,
             &motion,
             &active,
             &loads,
@@ -1285,16 +1312,21 @@ impl Arm {
         rate.forearm_velocity = arm.forearm_acceleration;
 
         if let Some(out) = report {
-            let total_flexion = p.shoulder_flexion + state.elbow_angle;
-            let hand = forearm_axis(total_flexion) * self.physics.segments.hand_distance;
+            let segments = &self.physics.segments;
+            let total_flexion = upper_arm.flexion + state.elbow_angle;
+            let hand = forearm_axis(total_flexion) * segments.hand_distance;
+            let elbow_centre_acceleration: [f64; 3] =
+                (nalgebra::Vector3::from(loads.shoulder_acceleration)
+                    + upper_arm.elbow_acceleration(segments.upper_arm_length))
+                .into();
             let reaction = elbow_reaction(
-                &self.physics.segments,
+                segments,
                 &ForearmMotion {
                     total_flexion,
                     forearm_angle: state.forearm_angle,
-                    elbow_velocity: state.elbow_velocity,
+                    flexion_velocity: upper_arm.flexion_velocity + state.elbow_velocity,
                     forearm_velocity: state.forearm_velocity,
-                    elbow_acceleration: arm.elbow_acceleration,
+                    flexion_acceleration: upper_arm.flexion_acceleration + arm.elbow_acceleration,
                     forearm_acceleration: arm.forearm_acceleration,
                 },
                 (
@@ -1309,7 +1341,7 @@ impl Arm {
                             .forearm_joint
                             .moment(state.forearm_angle, state.forearm_velocity),
                 ),
-                &loads.shoulder_acceleration,
+                &elbow_centre_acceleration,
                 &loads.hand_force,
                 &loads.hand_moment,
             );
@@ -1331,7 +1363,9 @@ impl Arm {
                     .muscles()
                     .iter()
                     .zip(&arm.force)
-                    .map(|(muscle, tension)| tension * muscle.shoulder_moment_arm())
+                    .map(|(muscle, tension)| {
+                        tension * muscle.shoulder_moment_arm_at(upper_arm.flexion)
+                    })
                     .sum(),
                 elbow_reaction_force: p.arm_side.vector(reaction.force),
                 elbow_reaction_moment: p.arm_side.moment(reaction.moment),

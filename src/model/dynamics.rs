@@ -1,6 +1,9 @@
-//! Equations of motion of the two rotations (Lagrange), in the frame of the
-//! upper arm, which translates with the vehicle: its acceleration enters as
-//! an inertial (d'Alembert) load beside gravity.
+//! Equations of motion of the two rotations (Lagrange), in a frame with its
+//! origin at the elbow centre and its axes fixed in the world: the elbow
+//! centre's acceleration (the shoulder's with the vehicle, plus the upper
+//! arm's rotation about the shoulder) enters as an inertial (d'Alembert)
+//! load beside gravity, and the forearm's flexion is taken absolutely,
+//! ψ = shoulder flexion + elbow flexion.
 
 use nalgebra::Vector3;
 
@@ -23,22 +26,22 @@ pub fn forearm_axis_derivative(total_flexion: f64) -> Vector3<f64> {
 /// The elbow flexion axis in the world frame (flexion is a rotation about −y).
 pub const FLEXION_AXIS: Vector3<f64> = Vector3::new(0.0, -1.0, 0.0);
 
-/// Generalised forces (N·m) on (elbow, pronation) from gravity, the upper
-/// arm's acceleration and the external hand force and moment.
+/// Generalised forces (N·m) on (elbow, pronation) from gravity, the elbow
+/// centre's acceleration (m/s²) and the external hand force and moment.
 pub fn external_moments(
     segments: &SegmentInertia,
     total_flexion: f64,
-    shoulder_acceleration: &[f64; 3],
+    elbow_centre_acceleration: &[f64; 3],
     hand_force: &[f64; 3],
     hand_moment: &[f64; 3],
 ) -> (f64, f64) {
     let axis = forearm_axis(total_flexion);
     let hand_direction = forearm_axis_derivative(total_flexion);
-    // Effective gravity in the translating upper-arm frame: g − a_shoulder.
+    // Effective gravity in the frame translating with the elbow: g − a_E.
     let effective_gravity = Vector3::new(
-        -shoulder_acceleration[0],
-        -shoulder_acceleration[1],
-        -GRAVITY - shoulder_acceleration[2],
+        -elbow_centre_acceleration[0],
+        -elbow_centre_acceleration[1],
+        -GRAVITY - elbow_centre_acceleration[2],
     );
     let force = Vector3::from(*hand_force);
     let moment = Vector3::from(*hand_moment);
@@ -51,23 +54,26 @@ pub fn external_moments(
     (elbow, forearm)
 }
 
-/// Angular accelerations (rad/s²) of (elbow, pronation) under generalised
+/// Angular accelerations (rad/s²) of (flexion, pronation) under generalised
 /// forces (N·m), from M(θp)·q̈ + c(θp, q̇) = Q with the elbow inertia varying
 /// with pronation (flat hand) and the centrifugal/Coriolis terms it brings.
+/// `flexion_velocity` and the flexion acceleration returned are the
+/// forearm's absolute ones, ψ̇ and ψ̈ (the upper arm's rate included).
 pub fn accelerations(
     segments: &SegmentInertia,
     forearm_angle: f64,
-    elbow_velocity: f64,
+    flexion_velocity: f64,
     forearm_velocity: f64,
     elbow_moment: f64,
     forearm_moment: f64,
 ) -> (f64, f64) {
     let (elbow_inertia, elbow_inertia_slope) = segments.elbow_inertia(forearm_angle);
-    let elbow =
-        (elbow_moment - elbow_inertia_slope * elbow_velocity * forearm_velocity) / elbow_inertia;
-    let forearm = (forearm_moment + 0.5 * elbow_inertia_slope * elbow_velocity * elbow_velocity)
+    let flexion =
+        (elbow_moment - elbow_inertia_slope * flexion_velocity * forearm_velocity) / elbow_inertia;
+    let forearm = (forearm_moment
+        + 0.5 * elbow_inertia_slope * flexion_velocity * flexion_velocity)
         / segments.forearm_axial_inertia;
-    (elbow, forearm)
+    (flexion, forearm)
 }
 
 /// Kinetic energy (J) of the forearm and hand.

@@ -3,6 +3,10 @@
 use serde::{Deserialize, Serialize};
 
 use super::error::InputError;
+use super::parameters::ranges::SHOULDER_FLEXION;
+use super::upper_arm::{
+    UpperArmMotion, MAX_SHOULDER_FLEXION_ACCELERATION, MAX_SHOULDER_FLEXION_VELOCITY,
+};
 
 /// Inputs (SI units, world frame: x forward, y left, z up).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -15,9 +19,16 @@ pub struct Inputs {
     pub hand_force: [f64; 3],
     /// `hand.moment.x/y/z` (N·m): external moment on the hand.
     pub hand_moment: [f64; 3],
-    /// `shoulder.acceleration.x/y/z` (m/s²): the upper arm's acceleration
-    /// from the vehicle's motion.
+    /// `shoulder.acceleration.x/y/z` (m/s²): the acceleration of the
+    /// shoulder joint centre (the upper arm's origin) from the vehicle's
+    /// motion.
     pub shoulder_acceleration: [f64; 3],
+    /// `shoulder.flexion` (rad): upper-arm flexion about −y (0 = hanging).
+    pub shoulder_flexion: f64,
+    /// `shoulder.flexion_velocity` (rad/s): its rate.
+    pub shoulder_flexion_velocity: f64,
+    /// `shoulder.flexion_acceleration` (rad/s²): its acceleration.
+    pub shoulder_flexion_acceleration: f64,
     /// `cocontraction` (1): excitation added to every muscle, 0–1.
     pub cocontraction: f64,
 }
@@ -31,6 +42,9 @@ impl Default for Inputs {
             hand_force: [0.0; 3],
             hand_moment: [0.0; 3],
             shoulder_acceleration: [0.0; 3],
+            shoulder_flexion: 0.0,
+            shoulder_flexion_velocity: 0.0,
+            shoulder_flexion_acceleration: 0.0,
             cocontraction: 0.0,
         }
     }
@@ -66,6 +80,15 @@ impl Inputs {
         }
     }
 
+    /// The upper arm's motion as set.
+    pub fn upper_arm(&self) -> UpperArmMotion {
+        UpperArmMotion {
+            flexion: self.shoulder_flexion,
+            flexion_velocity: self.shoulder_flexion_velocity,
+            flexion_acceleration: self.shoulder_flexion_acceleration,
+        }
+    }
+
     /// Checks every input; the error names the first invalid one by its FMU name.
     pub fn validate(&self) -> Result<(), InputError> {
         check_input("elbow.target", self.elbow_target, MAX_TARGET)?;
@@ -86,6 +109,25 @@ impl Inputs {
                 MAX_SHOULDER_ACCELERATION,
             )?;
         }
+        if !(self.shoulder_flexion.is_finite()
+            && (SHOULDER_FLEXION.0..=SHOULDER_FLEXION.1).contains(&self.shoulder_flexion))
+        {
+            return Err(InputError {
+                name: "shoulder.flexion",
+                value: self.shoulder_flexion,
+                requirement: "finite and within the variable's min/max",
+            });
+        }
+        check_input(
+            "shoulder.flexion_velocity",
+            self.shoulder_flexion_velocity,
+            MAX_SHOULDER_FLEXION_VELOCITY,
+        )?;
+        check_input(
+            "shoulder.flexion_acceleration",
+            self.shoulder_flexion_acceleration,
+            MAX_SHOULDER_FLEXION_ACCELERATION,
+        )?;
         if !(0.0..=1.0).contains(&self.cocontraction) {
             return Err(InputError {
                 name: "cocontraction",

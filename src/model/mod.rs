@@ -4,7 +4,9 @@
 //! - World frame fixed to the upper arm's shoulder/torso: x forward, y left,
 //!   z up; gravity −9.81 m/s² along z. The model is a right arm; a left
 //!   arm (`arm.side`) is its mirror image in the x–z plane ([`side`]).
-//! - `shoulder.flexion` rotates the upper arm about −y (0: hanging vertically).
+//! - `shoulder.flexion` rotates the upper arm about −y (0: hanging vertically),
+//!   about the shoulder joint centre; it is an input that may move
+//!   ([`upper_arm`]).
 //! - Elbow flexion angle: 0 = full extension (forearm pointing down at the
 //!   default posture), positive = flexion (hand forward and up).
 //! - Pronation angle about the forearm long axis: 0 = neutral (thumb up at
@@ -31,6 +33,7 @@ pub mod side;
 pub mod stability;
 pub mod state;
 pub mod step_stiffness;
+pub mod upper_arm;
 
 pub use arm::Arm;
 pub use body::BodyPreset;

@@ -5,6 +5,7 @@
 use super::arm::Physics;
 use super::dynamics::{accelerations, external_moments};
 use super::muscle::{muscle_force, tension_parts, PathPoint, Pose, TensionParts, MUSCLE_COUNT};
+use super::upper_arm::UpperArmMotion;
 
 /// Angles (rad) and velocities (rad/s) of both joints.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -62,17 +63,24 @@ pub struct MuscleStates {
 }
 
 impl MuscleStates {
-    /// The muscles of `physics` (strength scaled by `strength_scale`) in `motion`.
-    pub fn new(physics: &Physics, strength_scale: f64, motion: &JointMotion) -> Self {
-        let paths = physics
-            .paths()
-            .at_pose(&Pose::new(motion.elbow_angle, motion.forearm_angle));
+    /// The muscles of `physics` (strength scaled by `strength_scale`) in
+    /// `motion`, the upper arm in `upper_arm`.
+    pub fn new(
+        physics: &Physics,
+        strength_scale: f64,
+        upper_arm: &UpperArmMotion,
+        motion: &JointMotion,
+    ) -> Self {
+        let paths = physics.paths().at_pose(
+            &Pose::new(motion.elbow_angle, motion.forearm_angle),
+            upper_arm.flexion,
+        );
         let tension = std::array::from_fn(|m| {
             let path = &paths[m];
             let (_, _, parts) = tension_parts(
                 &physics.muscles()[m],
                 path.length,
-                lengthening_velocity(path, motion),
+                lengthening_velocity(path, upper_arm, motion),
                 strength_scale,
             );
             parts
@@ -81,10 +89,12 @@ impl MuscleStates {
     }
 }
 
-/// A path's lengthening velocity (m/s) in `motion`.
-fn lengthening_velocity(path: &PathPoint, motion: &JointMotion) -> f64 {
+/// A path's lengthening velocity (m/s) in `motion`, the upper arm in
+/// `upper_arm`.
+fn lengthening_velocity(path: &PathPoint, upper_arm: &UpperArmMotion, motion: &JointMotion) -> f64 {
     -(path.elbow_moment_arm * motion.elbow_velocity
-        + path.forearm_moment_arm * motion.forearm_velocity)
+        + path.forearm_moment_arm * motion.forearm_velocity
+        + path.shoulder_moment_arm * upper_arm.flexion_velocity)
 }
 
 /// [`response`] with the muscles' paths and tension parts in `motion`
@@ -92,7 +102,7 @@ fn lengthening_velocity(path: &PathPoint, motion: &JointMotion) -> f64 {
 /// physics, strength and motion): the same result.
 pub fn response_with(
     physics: &Physics,
-    shoulder_flexion: f64,
+    upper_arm: &UpperArmMotion,
     motion: &JointMotion,
     muscles: &MuscleStates,
     active: &[f64; MUSCLE_COUNT],
@@ -103,52 +113,49 @@ pub fn response_with(
         let parts = &muscles.tension[m];
         active[m] * parts.active_at_full_activation + parts.passive
     });
-    motion_under(
-        physics,
-        shoulder_flexion,
-        motion,
-        &muscles.paths,
-        force,
-        loads,
-    )
+    motion_under(physics, upper_arm, motion, &muscles.paths, force, loads)
 }
 
 /// The response of an arm (`physics`, its muscles' strength scaled by
-/// `strength_scale`, the upper arm at `shoulder_flexion`) in `motion` with
+/// `strength_scale`, the upper arm moving as `upper_arm`) in `motion` with
 /// the muscles' active states `active` (0–1) under `loads`.
 pub fn response(
     physics: &Physics,
     strength_scale: f64,
-    shoulder_flexion: f64,
+    upper_arm: &UpperArmMotion,
     motion: &JointMotion,
     active: &[f64; MUSCLE_COUNT],
     loads: &ExternalLoads,
 ) -> Response {
     // Muscles: tension along each path (the active part skipped where the
     // muscle is inactive).
-    let paths = physics
-        .paths()
-        .at_pose(&Pose::new(motion.elbow_angle, motion.forearm_angle));
+    let paths = physics.paths().at_pose(
+        &Pose::new(motion.elbow_angle, motion.forearm_angle),
+        upper_arm.flexion,
+    );
     let force = std::array::from_fn(|m| {
         let path = &paths[m];
         muscle_force(
             &physics.muscles()[m],
             active[m],
             path.length,
-            lengthening_velocity(path, motion),
+            lengthening_velocity(path, upper_arm, motion),
             strength_scale,
         )
         .tension
     });
-    motion_under(physics, shoulder_flexion, motion, &paths, force, loads)
+    motion_under(physics, upper_arm, motion, &paths, force, loads)
 }
 
 /// The response in `motion` with the muscles' tensions `force` (N) along
 /// `paths`: their net moments by the moment arms, the passive joints,
 /// gravity, vehicle motion and hand loads added, then the accelerations.
+/// The upper arm's rotation enters as the elbow centre's acceleration
+/// (beside the shoulder's) and in the forearm's absolute flexion rate
+/// ψ̇ = q̇ + θ̇e and acceleration, which the inertial terms follow.
 fn motion_under(
     physics: &Physics,
-    shoulder_flexion: f64,
+    upper_arm: &UpperArmMotion,
     motion: &JointMotion,
     paths: &[PathPoint; MUSCLE_COUNT],
     force: [f64; MUSCLE_COUNT],
@@ -160,10 +167,14 @@ fn motion_under(
         forearm_muscle_moment += tension * path.forearm_moment_arm;
     }
     // Passive joints, gravity, vehicle motion and hand loads; then motion.
+    let elbow_centre_acceleration: [f64; 3] =
+        (nalgebra::Vector3::from(loads.shoulder_acceleration)
+            + upper_arm.elbow_acceleration(physics.segments.upper_arm_length))
+        .into();
     let (elbow_external, forearm_external) = external_moments(
         &physics.segments,
-        shoulder_flexion + motion.elbow_angle,
-        &loads.shoulder_acceleration,
+        upper_arm.flexion + motion.elbow_angle,
+        &elbow_centre_acceleration,
         &loads.hand_force,
         &loads.hand_moment,
     );
@@ -177,16 +188,16 @@ fn motion_under(
             .forearm_joint
             .moment(motion.forearm_angle, motion.forearm_velocity)
         + forearm_external;
-    let (elbow_acceleration, forearm_acceleration) = accelerations(
+    let (flexion_acceleration, forearm_acceleration) = accelerations(
         &physics.segments,
         motion.forearm_angle,
-        motion.elbow_velocity,
+        motion.elbow_velocity + upper_arm.flexion_velocity,
         motion.forearm_velocity,
         elbow_moment,
         forearm_moment,
     );
     Response {
-        elbow_acceleration,
+        elbow_acceleration: flexion_acceleration - upper_arm.flexion_acceleration,
         forearm_acceleration,
         force,
         elbow_muscle_moment,

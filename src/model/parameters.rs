@@ -92,8 +92,6 @@ pub struct Parameters {
     pub human_reflex_cocontraction_gain: f64,
     /// `hand.payload_mass` (kg): a point mass held at the hand centre.
     pub hand_payload_mass: f64,
-    /// `shoulder.flexion` (rad): upper-arm flexion about −y (0 = hanging).
-    pub shoulder_flexion: f64,
     /// `activation_dynamics.enabled`: first-order excitation → active state
     /// dynamics; off = the paper's direct setting of the active state.
     pub activation_dynamics_enabled: bool,
@@ -193,7 +191,6 @@ impl Default for Parameters {
             },
             human_reflex_cocontraction_gain: 3.0,
             hand_payload_mass: 0.0,
-            shoulder_flexion: 0.0,
             // Physiological by default: activation dynamics on.
             activation_dynamics_enabled: true,
             // τ_act 10 ms, τ_deact 40 ms: Zajac 1989; OpenSim arm26 (Thelen 2003).
@@ -356,11 +353,6 @@ impl Parameters {
             "hand.payload_mass",
             p.hand_payload_mass,
             ranges::HAND_PAYLOAD_MASS,
-        )?;
-        check(
-            "shoulder.flexion",
-            p.shoulder_flexion,
-            ranges::SHOULDER_FLEXION,
         )?;
         check(
             "activation_dynamics.activation_time_constant",

@@ -7,13 +7,15 @@
 //! not enter: the upper arm's action on it is what its momentum change
 //! needs beyond gravity and the hand loads, and the reaction is minus that.
 //! - Force: F = m·g + F_hand − m·a_c, with a_c the combined centre of mass's
-//!   acceleration (the upper arm's own, `shoulder.acceleration`, plus the
-//!   elbow rotation's).
+//!   acceleration: the elbow centre's a_E (the shoulder's,
+//!   `shoulder.acceleration`, plus the upper arm's rotation about it) plus
+//!   the forearm's rotation about the elbow at its absolute flexion rate
+//!   ψ̇ = q̇ + θ̇e.
 //! - Moment about the elbow centre E (moving with the upper arm):
 //!   M = r_c × m·g + r_hand × F_hand + M_hand − dH_E/dt − r_c × m·a_E, with
 //!   H_E the angular momentum relative to E of the ulna half (turning about
 //!   the flexion axis f) and of the radius half and hand (also about the
-//!   pronation axis p): H_E = θ̇e·(I_sym·f + ΔI·cos θp·s) + I_ax·θ̇p·p, where
+//!   pronation axis p): H_E = ψ̇·(I_sym·f + ΔI·cos θp·s) + I_ax·θ̇p·p, where
 //!   s = cos θp·f + sin θp·(p × f) is the flat hand's sagittal axis, ΔI its
 //!   sagittal minus transverse inertia (the tensor whose f-component is the
 //!   elbow inertia I_sym + ΔI·cos²θp of [`SegmentInertia::elbow_inertia`]).
@@ -38,28 +40,30 @@ pub struct ElbowReaction {
     pub moment: [f64; 3],
 }
 
-/// The motion the reaction follows from: the total flexion ψ (shoulder +
-/// elbow, rad), pronation (rad), both joints' velocities (rad/s) and
-/// accelerations (rad/s²).
+/// The motion the reaction follows from: the forearm's absolute flexion
+/// ψ (shoulder + elbow, rad), its rate ψ̇ (rad/s) and acceleration ψ̈
+/// (rad/s²), with the upper arm's rotation included; pronation (rad), its
+/// velocity (rad/s) and acceleration (rad/s²).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ForearmMotion {
     pub total_flexion: f64,
     pub forearm_angle: f64,
-    pub elbow_velocity: f64,
+    pub flexion_velocity: f64,
     pub forearm_velocity: f64,
-    pub elbow_acceleration: f64,
+    pub flexion_acceleration: f64,
     pub forearm_acceleration: f64,
 }
 
 /// Linear momentum (kg·m/s) and angular momentum about the elbow centre
-/// relative to it (kg·m²/s) of the forearm system, the upper arm at rest:
-/// what the reaction's balance is tested against.
+/// (kg·m²/s) of the forearm system relative to the elbow centre (its motion
+/// as seen by an observer translating with the elbow): what the reaction's
+/// balance is tested against.
 pub fn momenta(segments: &SegmentInertia, motion: &ForearmMotion) -> ([f64; 3], [f64; 3]) {
     let frame = Frame::at(motion.total_flexion, motion.forearm_angle);
-    let linear = frame.axis_rate * (segments.mass_moment * motion.elbow_velocity);
+    let linear = frame.axis_rate * (segments.mass_moment * motion.flexion_velocity);
     let variation = segments.elbow_inertia_pronation_variation;
-    let angular = frame.flexion * (segments.elbow_inertia_axisymmetric * motion.elbow_velocity)
-        + frame.sagittal * (variation * frame.cos * motion.elbow_velocity)
+    let angular = frame.flexion * (segments.elbow_inertia_axisymmetric * motion.flexion_velocity)
+        + frame.sagittal * (variation * frame.cos * motion.flexion_velocity)
         + frame.pronation * (segments.forearm_axial_inertia * motion.forearm_velocity);
     (linear.into(), angular.into())
 }
@@ -97,23 +101,24 @@ impl Frame {
     }
 }
 
-/// The reaction on the upper arm for the motion, the upper arm's (the
-/// shoulder's) acceleration and the hand loads, all in the model's frame;
+/// The reaction on the upper arm for the motion, the elbow centre's
+/// acceleration (the shoulder's plus the upper arm's rotation about it) and
+/// the hand loads, all in the model's frame;
 /// `joint_moments` are the moments (N·m) the muscles and the passive joints
 /// apply to the forearm about the flexion and the pronation axis.
 pub fn elbow_reaction(
     segments: &SegmentInertia,
     motion: &ForearmMotion,
     joint_moments: (f64, f64),
-    shoulder_acceleration: &[f64; 3],
+    elbow_centre_acceleration: &[f64; 3],
     hand_force: &[f64; 3],
     hand_moment: &[f64; 3],
 ) -> ElbowReaction {
     let frame = Frame::at(motion.total_flexion, motion.forearm_angle);
-    let (de, dp) = (motion.elbow_velocity, motion.forearm_velocity);
-    let (dde, ddp) = (motion.elbow_acceleration, motion.forearm_acceleration);
+    let (de, dp) = (motion.flexion_velocity, motion.forearm_velocity);
+    let (dde, ddp) = (motion.flexion_acceleration, motion.forearm_acceleration);
     let gravity = Vector3::new(0.0, 0.0, -GRAVITY);
-    let elbow_acceleration = Vector3::from(*shoulder_acceleration);
+    let elbow_acceleration = Vector3::from(*elbow_centre_acceleration);
     let hand_force = Vector3::from(*hand_force);
     // m·r_c (kg·m) and its second derivative in the upper arm's frame.
     let mass_moment = frame.axis * segments.mass_moment;
@@ -121,7 +126,7 @@ pub fn elbow_reaction(
     let centre_acceleration_times_mass = elbow_acceleration * segments.mass + relative;
     let force = gravity * segments.mass + hand_force - centre_acceleration_times_mass;
 
-    // dH_E/dt (see the module doc), with ṗ = −θ̇e·(d axis/dψ), ṅ = ṗ × f and
+    // dH_E/dt (see the module doc), with ṗ = −ψ̇·(d axis/dψ), ṅ = ṗ × f and
     // ṡ = θ̇p·(−sin θp·f + cos θp·n) + sin θp·ṅ.
     let pronation_rate = -frame.axis_rate * de;
     let normal_rate = pronation_rate.cross(&frame.flexion);

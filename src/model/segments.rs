@@ -34,6 +34,9 @@ pub const HAND_COM_FRACTION: f64 = 0.79;
 pub const HAND_GYRATION_SAGITTAL: f64 = 0.628;
 pub const HAND_GYRATION_TRANSVERSE: f64 = 0.513;
 pub const HAND_GYRATION_LONGITUDINAL: f64 = 0.401;
+/// Upper arm length, shoulder to elbow joint centre (m): de Leva 1996,
+/// Table 4, male. Only the elbow's path about a moving shoulder uses it.
+pub const UPPER_ARM_LENGTH: f64 = 0.2817;
 /// Share of the forearm's mass that turns with the radius in pronation.
 /// Assumption: radius and ulna of similar mass; no measured split is cited.
 pub const RADIUS_SHARE_OF_FOREARM: f64 = 0.5;
@@ -55,6 +58,8 @@ pub struct SegmentInertia {
     pub elbow_inertia_pronation_variation: f64,
     /// Inertia of the pronating parts about the forearm long axis (kg·m²).
     pub forearm_axial_inertia: f64,
+    /// Distance from the shoulder joint centre to the elbow centre (m).
+    pub upper_arm_length: f64,
 }
 
 impl SegmentInertia {
@@ -91,6 +96,7 @@ impl SegmentInertia {
                 + (hand_mass + payload_mass) * hand_com.powi(2),
             elbow_inertia_pronation_variation: hand_sagittal - hand_transverse,
             forearm_axial_inertia: RADIUS_SHARE_OF_FOREARM * forearm_axial + hand_axial,
+            upper_arm_length: UPPER_ARM_LENGTH * body.length,
         }
     }
 

@@ -7,7 +7,15 @@ use activearm::model::{Arm, Inputs, Parameters};
 
 /// An arm with the given parameters, holding its start posture.
 pub fn arm(parameters: Parameters) -> Arm {
-    let inputs = Inputs::holding(parameters.elbow_angle_start, parameters.forearm_angle_start);
+    arm_with_shoulder(parameters, 0.0)
+}
+
+/// [`arm`] with the upper arm held at `shoulder_flexion` (rad).
+pub fn arm_with_shoulder(parameters: Parameters, shoulder_flexion: f64) -> Arm {
+    let inputs = Inputs {
+        shoulder_flexion,
+        ..Inputs::holding(parameters.elbow_angle_start, parameters.forearm_angle_start)
+    };
     // As the FMU initializes: settled, feedback gains adapted.
     Arm::initialized(parameters, inputs, 0.0).expect("valid set-up")
 }

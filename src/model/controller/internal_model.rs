@@ -2,13 +2,17 @@
 //! the arm's own inertia, gravity, payload, passive tissue and muscle
 //! capacity: it turns a desired motion into each muscle's active state that
 //! would produce it. Unexpected loads (hand force, vehicle motion) are not in
-//! it: feedback deals with those.
+//! it: feedback deals with those. It knows the upper arm's posture
+//! (`shoulder.flexion`: gravity's direction, the biarticular muscles'
+//! lengths) but not the inertial loads of its motion, which a host drives
+//! from the vehicle or torso as it does the shoulder's acceleration.
 
 use super::muscle_roles::MUSCLE_ROLES;
 use crate::model::arm::Physics;
 use crate::model::dynamics::external_moments;
 use crate::model::muscle::{MuscleId, MUSCLE_COUNT};
 use crate::model::musculoskeletal::{JointMotion, MuscleStates};
+use crate::model::upper_arm::UpperArmMotion;
 
 /// Resting tone (1): the level each antagonist group keeps where the needed
 /// moment hands over between them. A model assumption, small beside the
@@ -99,7 +103,12 @@ impl Allocation {
             forearm_angle: forearm.angle,
             forearm_velocity: forearm.velocity,
         };
-        let muscles = MuscleStates::new(physics, strength_scale, &motion);
+        let muscles = MuscleStates::new(
+            physics,
+            strength_scale,
+            &UpperArmMotion::held(shoulder_flexion),
+            &motion,
+        );
         Allocation::with_muscles(
             physics,
             shoulder_flexion,

@@ -156,6 +156,7 @@ impl<const L: usize> PolynomialSums<L> {
             length: length_constant - self.value[lane],
             elbow_moment_arm: self.elbow_slope[lane],
             forearm_moment_arm: self.forearm_slope[lane],
+            shoulder_moment_arm: 0.0,
         }
     }
 }
@@ -202,6 +203,10 @@ pub struct PathPoint {
     pub elbow_moment_arm: f64,
     /// Pronation moment arm (m), + = pronation.
     pub forearm_moment_arm: f64,
+    /// Shoulder flexion moment arm (m), + = flexing: set by
+    /// [`crate::model::muscle::PathGeometry`], which knows the shoulder's
+    /// posture; 0 from a [`MusclePath`] alone, which spans elbow and forearm.
+    pub shoulder_moment_arm: f64,
 }
 
 impl MusclePath {

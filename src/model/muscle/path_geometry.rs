@@ -4,10 +4,11 @@
 //! each monomial of the pose multiplies one row of coefficients: a
 //! matrix-vector product the compiler vectorises, 6 polynomials for 9 paths.
 //! The sums are [`PolynomialSums::at_pose`], which each muscle's own
-//! `path.at_pose` uses too, so the results agree bit for bit.
+//! `path.at_pose` uses too, so the results agree bit for bit. The muscles
+//! crossing the shoulder add their length change with its flexion.
 
 use super::path::{PathPoint, PathPolynomial, PolynomialSums, Pose, MONOMIAL_COUNT};
-use super::{MuscleProperties, MUSCLE_COUNT};
+use super::{MuscleProperties, ShoulderPath, MUSCLE_COUNT};
 
 /// Polynomial lanes evaluated when the distinct polynomials fit in them (an
 /// even count, for two-wide vector registers); otherwise all nine are.
@@ -21,6 +22,9 @@ pub struct PathGeometry {
     polynomial_count: usize,
     polynomial_of: [usize; MUSCLE_COUNT],
     length_constant: [f64; MUSCLE_COUNT],
+    /// Each biarticular muscle's shoulder path and its length change at the
+    /// shoulder posture its path was taken at (m).
+    shoulder: [Option<(ShoulderPath, f64)>; MUSCLE_COUNT],
 }
 
 impl PathGeometry {
@@ -44,6 +48,10 @@ impl PathGeometry {
             polynomial_count: distinct.len(),
             polynomial_of,
             length_constant: muscles.map(|m| m.path.length_constant),
+            shoulder: muscles.map(|m| {
+                m.shoulder_path
+                    .map(|s| (s, s.length_change(m.path_shoulder_flexion)))
+            }),
         }
     }
 
@@ -52,8 +60,22 @@ impl PathGeometry {
         self.polynomial_count
     }
 
-    /// Every muscle's length and moment arms at a pose.
-    pub fn at_pose(&self, pose: &Pose) -> [PathPoint; MUSCLE_COUNT] {
+    /// Every muscle's length and moment arms at a pose, the upper arm
+    /// flexed by `shoulder_flexion` (rad).
+    pub fn at_pose(&self, pose: &Pose, shoulder_flexion: f64) -> [PathPoint; MUSCLE_COUNT] {
+        let mut points = self.at_elbow_and_forearm(pose);
+        for (point, shoulder) in points.iter_mut().zip(&self.shoulder) {
+            if let Some((path, length_change_of_path)) = shoulder {
+                point.length += path.length_change(shoulder_flexion) - length_change_of_path;
+                point.shoulder_moment_arm = path.moment_arm(shoulder_flexion);
+            }
+        }
+        points
+    }
+
+    /// The paths over elbow and forearm alone (the shoulder as the
+    /// muscles' paths were taken).
+    fn at_elbow_and_forearm(&self, pose: &Pose) -> [PathPoint; MUSCLE_COUNT] {
         if self.polynomial_count <= NARROW_LANES {
             self.paths(&PolynomialSums::<NARROW_LANES>::at_pose(
                 &self.coefficients,

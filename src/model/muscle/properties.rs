@@ -42,9 +42,10 @@ pub struct MuscleProperties {
     pub(super) normalized_velocity_per_path_velocity: f64,
     /// Muscle-tendon path over both joints.
     pub(super) path: MusclePath,
-    /// Moment arm about shoulder flexion at the arm's shoulder posture (m,
-    /// + = flexing): 0 for a muscle that does not cross the shoulder.
-    pub(super) shoulder_moment_arm: f64,
+    /// The path over the shoulder of a muscle that crosses it.
+    pub(super) shoulder_path: Option<ShoulderPath>,
+    /// The shoulder flexion (rad) whose length change `path` includes.
+    pub(super) path_shoulder_flexion: f64,
 }
 
 impl MuscleProperties {
@@ -73,26 +74,52 @@ impl MuscleProperties {
             normalized_length_per_path_length: 1.0 / (optimal_fiber_length * cos_pennation),
             normalized_velocity_per_path_velocity: 1.0 / (max_contraction_velocity * cos_pennation),
             path,
-            shoulder_moment_arm: 0.0,
+            shoulder_path: ShoulderPath::of(id),
+            path_shoulder_flexion: 0.0,
         }
     }
 
-    /// The muscle of the table (upper arm hanging, shoulder moment arm not
-    /// yet set) with the upper arm flexed by `shoulder_flexion` (rad): a
-    /// muscle crossing the shoulder gets its path length change and shoulder
-    /// moment arm there ([`ShoulderPath`]); others are unchanged. Private, as
-    /// applied twice it would add the length change twice.
+    /// The muscle with its path taken at the upper arm flexed by
+    /// `shoulder_flexion` (rad) instead: a muscle crossing the shoulder gets
+    /// the length change between the two postures ([`ShoulderPath`]);
+    /// others are unchanged.
     fn at_shoulder_flexion(self, shoulder_flexion: f64) -> Self {
-        match ShoulderPath::of(self.id) {
-            Some(shoulder) => MuscleProperties {
+        match self.shoulder_path {
+            Some(_) => MuscleProperties {
                 path: self
                     .path
-                    .lengthened(shoulder.length_change(shoulder_flexion)),
-                shoulder_moment_arm: shoulder.moment_arm(shoulder_flexion),
+                    .lengthened(self.shoulder_length_change(shoulder_flexion)),
+                path_shoulder_flexion: shoulder_flexion,
                 ..self
             },
             None => self,
         }
+    }
+
+    /// How much longer (m) the path is with the upper arm at
+    /// `shoulder_flexion` (rad) than at the posture `path` was taken at: 0
+    /// for a muscle that does not cross the shoulder.
+    pub fn shoulder_length_change(&self, shoulder_flexion: f64) -> f64 {
+        self.shoulder_path.map_or(0.0, |s| {
+            s.length_change(shoulder_flexion) - s.length_change(self.path_shoulder_flexion)
+        })
+    }
+
+    /// Moment arm about shoulder flexion (m, + = flexing) at
+    /// `shoulder_flexion` (rad): 0 for a muscle that does not cross it.
+    pub fn shoulder_moment_arm_at(&self, shoulder_flexion: f64) -> f64 {
+        self.shoulder_path
+            .map_or(0.0, |s| s.moment_arm(shoulder_flexion))
+    }
+
+    /// The path over the shoulder, for a muscle that crosses it.
+    pub fn shoulder_path(&self) -> Option<&ShoulderPath> {
+        self.shoulder_path.as_ref()
+    }
+
+    /// The shoulder flexion (rad) at which [`MuscleProperties::path`] was taken.
+    pub fn path_shoulder_flexion(&self) -> f64 {
+        self.path_shoulder_flexion
     }
 
     pub fn id(&self) -> MuscleId {
@@ -130,9 +157,9 @@ impl MuscleProperties {
     }
 
     /// Moment arm about shoulder flexion (m, + = flexing) at the shoulder
-    /// posture the muscle was built for.
+    /// posture the path was taken at.
     pub fn shoulder_moment_arm(&self) -> f64 {
-        self.shoulder_moment_arm
+        self.shoulder_moment_arm_at(self.path_shoulder_flexion)
     }
 
     /// The muscle of a body of another size ([`crate::model::body`]): its
@@ -147,7 +174,8 @@ impl MuscleProperties {
             self.pennation_angle,
             self.path.scaled(scale.length),
         );
-        muscle.shoulder_moment_arm = self.shoulder_moment_arm * scale.length;
+        muscle.shoulder_path = self.shoulder_path.map(|s| s.scaled(scale.length));
+        muscle.path_shoulder_flexion = self.path_shoulder_flexion;
         muscle
     }
 }

@@ -39,6 +39,14 @@ impl ShoulderPath {
         })
     }
 
+    /// The same path for a body whose lengths are `factor` times the
+    /// reference's (every length change and moment arm times `factor`).
+    pub fn scaled(self, factor: f64) -> Self {
+        ShoulderPath {
+            length_coefficients: self.length_coefficients.map(|b| b * factor),
+        }
+    }
+
     /// Path length change from the hanging arm (m) at the flexion angle (rad).
     pub fn length_change(&self, shoulder_flexion: f64) -> f64 {
         let fitted = shoulder_flexion.clamp(FITTED_SHOULDER_RANGE.0, FITTED_SHOULDER_RANGE.1);

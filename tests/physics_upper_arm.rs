@@ -1,0 +1,184 @@
+//! The moving upper arm (`shoulder.flexion` with its rate and acceleration
+//! as inputs, issue 12): the motion continues between communication
+//! points, the forearm feels the rotation's inertial loads and the
+//! biarticular muscles follow the shoulder. The momentum balance with a
+//! rotating upper arm is in physics_reaction.rs.
+
+mod common;
+
+use activearm::model::joint::PassiveJoint;
+use activearm::model::muscle::{muscles_at_shoulder_flexion, MuscleId};
+use activearm::model::upper_arm::UpperArmMotion;
+use activearm::model::{Arm, Inputs, Parameters, GRAVITY};
+use common::passive_parameters;
+
+/// The upper arm raised from hanging at constant acceleration for 0.5 s,
+/// then slowed to rest over the next 0.5 s: 0 → 0.75 rad (a reach to the
+/// wheel), as (angle, rate, acceleration) at a time (s).
+fn raising(time: f64) -> UpperArmMotion {
+    let (a, half) = (3.0, 0.5);
+    if time < half {
+        UpperArmMotion {
+            flexion: 0.5 * a * time * time,
+            flexion_velocity: a * time,
+            flexion_acceleration: a,
+        }
+    } else {
+        let t = (time - half).min(half);
+        UpperArmMotion {
+            flexion: 0.5 * a * half * half + a * half * t - 0.5 * a * t * t,
+            flexion_velocity: a * (half - t),
+            flexion_acceleration: if time < 2.0 * half { -a } else { 0.0 },
+        }
+    }
+}
+
+fn with_upper_arm(inputs: Inputs, motion: UpperArmMotion) -> Inputs {
+    Inputs {
+        shoulder_flexion: motion.flexion,
+        shoulder_flexion_velocity: motion.flexion_velocity,
+        shoulder_flexion_acceleration: motion.flexion_acceleration,
+        ..inputs
+    }
+}
+
+/// Elbow and pronation angles every 10 ms over 1.5 s, the host setting the
+/// upper arm's motion every `host_step` (s).
+fn held_elbow_while_raising(parameters: &Parameters, host_step: f64) -> Vec<(f64, f64)> {
+    let hold = Inputs::holding(1.4, 0.0);
+    let mut arm = Arm::initialized(parameters.clone(), hold, 0.0).unwrap();
+    let per_sample = (0.01 / host_step).round() as usize;
+    let mut angles = Vec::new();
+    for k in 0..150 * per_sample {
+        let time = k as f64 * host_step;
+        arm.set_inputs(with_upper_arm(hold, raising(time))).unwrap();
+        arm.advance(host_step).unwrap();
+        if (k + 1) % per_sample == 0 {
+            let o = arm.outputs();
+            angles.push((o.elbow_angle, o.forearm_angle));
+        }
+    }
+    angles
+}
+
+#[test]
+fn the_upper_arms_motion_continues_between_communication_points() {
+    // The raise is quadratic in time piece by piece, so a host that sets it
+    // every 1 ms or every 10 ms (the model continuing it in between) drives
+    // the same motion: the same angles (within the host-step independence
+    // of physics_control.rs: each input change is a restart of the delay
+    // line's record).
+    let p = Parameters {
+        elbow_angle_start: 1.4,
+        ..Parameters::default()
+    };
+    let fine = held_elbow_while_raising(&p, 1e-3);
+    let coarse = held_elbow_while_raising(&p, 1e-2);
+    for (k, (a, b)) in fine.iter().zip(&coarse).enumerate() {
+        assert!(
+            (a.0 - b.0).abs() < 1e-6 && (a.1 - b.1).abs() < 1e-6,
+            "sample {k}: {a:?} vs {b:?}"
+        );
+    }
+    // And the arm keeps the elbow near its target through the raise (the
+    // internal model follows gravity's turn, feedback the inertial load).
+    let worst = fine
+        .iter()
+        .map(|(elbow, _)| (elbow - 1.4).abs())
+        .fold(0.0, f64::max);
+    println!("elbow deviation during the raise: {worst:.4} rad");
+    assert!(worst > 1e-3 && worst < 0.1, "elbow deviation {worst} rad");
+}
+
+#[test]
+fn a_turning_upper_arm_leaves_the_forearm_behind() {
+    // Muscles off, lossless joints, the upper arm hanging and the elbow at
+    // 0.3 rad: when the upper arm starts to turn forward at 4 rad/s², the
+    // forearm's absolute flexion ψ = q + θe answers only to gravity and to
+    // the elbow centre's push (L·q̈ forward, a d'Alembert load on the centre
+    // of mass), so the elbow angle's acceleration is that minus q̈: the
+    // elbow opens as the upper arm swings ahead of the forearm.
+    let mut p = passive_parameters();
+    p.elbow_angle_start = 0.3;
+    let start = Inputs::holding(0.3, 0.0);
+    let mut arm = Arm::initialized(p, start, 0.0).unwrap();
+    let physics = arm.physics().clone();
+    let lossless = |joint: PassiveJoint| PassiveJoint {
+        damping: 0.0,
+        friction_moment: 0.0,
+        ..joint
+    };
+    let elbow_joint = lossless(physics.elbow_joint);
+    arm.set_joints(elbow_joint, lossless(physics.forearm_joint));
+    let acceleration = 4.0;
+    let turning = UpperArmMotion {
+        flexion: 0.0,
+        flexion_velocity: 0.0,
+        flexion_acceleration: acceleration,
+    };
+    arm.set_inputs(with_upper_arm(start, turning)).unwrap();
+    let elbow_before = arm.state().elbow_angle;
+    let rates = arm.rates(arm.time(), arm.state(), None);
+    let segments = physics.segments;
+    let (inertia, _) = segments.elbow_inertia(0.0);
+    let psi = elbow_before;
+    let push = -segments.mass_moment * segments.upper_arm_length * acceleration * psi.cos();
+    let weight = -segments.mass_moment * GRAVITY * psi.sin();
+    let joint = elbow_joint.moment(psi, 0.0);
+    let expected = (push + weight + joint) / inertia - acceleration;
+    assert!(
+        (rates.elbow_velocity - expected).abs() < 1e-9 * expected.abs(),
+        "{} vs {expected}",
+        rates.elbow_velocity
+    );
+    arm.advance(0.05).unwrap();
+    // The model continued the turn: q = ½·q̈·t².
+    let upper_arm = arm.upper_arm_at(arm.time());
+    assert!((upper_arm.flexion - 0.5 * acceleration * 0.05 * 0.05).abs() < 1e-12);
+    assert!(arm.state().elbow_angle < elbow_before);
+}
+
+#[test]
+fn the_biarticular_muscles_follow_the_shoulder_as_it_moves() {
+    // Relaxed and still at the elbow, the arm raised: BIClong shortens and
+    // TRIlong lengthens with the shoulder as in the muscle set taken there,
+    // and while the shoulder turns their speed adds −r_s·q̇.
+    let start = Inputs::holding(1.0, 0.0);
+    let mut arm = Arm::initialized(Parameters::relaxed(1.0), start, 0.0).unwrap();
+    let raised = UpperArmMotion {
+        flexion: 1.2,
+        flexion_velocity: 0.0,
+        flexion_acceleration: 0.0,
+    };
+    arm.set_inputs(with_upper_arm(start, raised)).unwrap();
+    let state = *arm.state();
+    let physics = arm.physics();
+    let pose = activearm::model::muscle::Pose::new(state.elbow_angle, state.forearm_angle);
+    let moving = physics.paths().at_pose(&pose, 1.2);
+    let taken = muscles_at_shoulder_flexion(1.2);
+    for id in [MuscleId::BIClong, MuscleId::TRIlong, MuscleId::BRA] {
+        let expected = taken[id.index()]
+            .path()
+            .at(state.elbow_angle, state.forearm_angle);
+        assert!((moving[id.index()].length - expected.length).abs() < 1e-15);
+    }
+    // Active (the default's resting tone), TRIlong pulls harder while the
+    // shoulder turns forward: it lengthens (r_s < 0), and its active force
+    // rises on the force-velocity curve's eccentric side.
+    let still = physics.muscles()[MuscleId::TRIlong.index()];
+    let r_s = still.shoulder_moment_arm_at(1.2);
+    assert!(r_s < 0.0);
+    let turning = Inputs {
+        shoulder_flexion_velocity: 2.0,
+        ..with_upper_arm(start, raised)
+    };
+    let mut fast =
+        Arm::initialized(Parameters::default(), with_upper_arm(start, raised), 0.0).unwrap();
+    let force_still = fast.outputs().force[MuscleId::TRIlong.index()];
+    fast.set_inputs(turning).unwrap();
+    let force_turning = fast.outputs().force[MuscleId::TRIlong.index()];
+    assert!(
+        force_turning > force_still,
+        "{force_turning} vs {force_still}"
+    );
+}
