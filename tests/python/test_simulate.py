@@ -75,3 +75,46 @@ def test_net_muscle_moment_carries_the_payload_at_rest(make_instance):
     assert m0 > 0.5, "the forearm's own weight needs a flexing moment"
     assert abs((m1 - m0) - 1.0 * g * d * np.sin(theta)) < 1e-3 * (m1 - m0)
     assert abs(f1 - f0) < 1e-3
+
+
+def test_the_upper_arm_moves_as_an_input(fmu_path, model_description):
+    """shoulder.flexion is a continuous input with its rate and
+    acceleration: the upper arm raised 0 → 0.75 rad in 1 s while the elbow
+    holds 1.4 rad. The hand turns with the upper arm (its direction is the
+    forearm's absolute flexion, shoulder + elbow), the elbow holds within
+    0.1 rad, and a raised start value is a settled start."""
+    variables = {v.name: v for v in model_description.modelVariables}
+    for name in ("shoulder.flexion", "shoulder.flexion_velocity",
+                 "shoulder.flexion_acceleration"):
+        assert variables[name].causality == "input", name
+        assert variables[name].variability == "continuous", name
+    a, half = 3.0, 0.5
+    times = np.linspace(0.0, 1.5, 1501)
+    rows = []
+    for t in times:
+        if t < half:
+            q, w, dw = 0.5 * a * t * t, a * t, a
+        else:
+            s = min(t - half, half)
+            q = 0.5 * a * half * half + a * half * s - 0.5 * a * s * s
+            w, dw = a * (half - s), (-a if t < 2 * half else 0.0)
+        rows.append((t, q, w, dw))
+    names = ("shoulder.flexion", "shoulder.flexion_velocity", "shoulder.flexion_acceleration")
+    signals = np.array(rows, dtype=[("time", np.float64)] + [(n, np.float64) for n in names])
+    start = {"elbow.angle_start": 1.4, "elbow.target": 1.4}
+    result = simulate_fmu(fmu_path, stop_time=1.5, output_interval=1e-3, input=signals,
+                          start_values=start,
+                          output=["elbow.angle", "hand.position.x", "hand.position.z",
+                                  "force.BIClong", "force.TRIlong"])
+    total = result["elbow.angle"][-1] + 0.75
+    direction = np.arctan2(result["hand.position.x"][-1], -result["hand.position.z"][-1])
+    assert abs(direction - total) < 1e-9
+    deviation = np.max(np.abs(result["elbow.angle"] - 1.4))
+    assert 1e-3 < deviation < 0.1, deviation
+    # Raised, the biceps' long head is shorter and the long triceps longer.
+    assert result["force.TRIlong"][-1] != result["force.TRIlong"][0]
+
+    raised = simulate_fmu(fmu_path, stop_time=0.5, output_interval=1e-3,
+                          start_values={**start, "shoulder.flexion": 0.75},
+                          output=["elbow.angle"])
+    assert np.max(np.abs(raised["elbow.angle"] - 1.4)) <= 1e-4
