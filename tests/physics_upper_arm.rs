@@ -7,7 +7,7 @@
 mod common;
 
 use activearm::model::joint::PassiveJoint;
-use activearm::model::muscle::{muscles_at_shoulder_flexion, MuscleId};
+use activearm::model::muscle::{muscle_force, muscles_at_shoulder_flexion, MuscleId};
 use activearm::model::upper_arm::UpperArmMotion;
 use activearm::model::{Arm, Inputs, Parameters, GRAVITY};
 use common::passive_parameters;
@@ -92,15 +92,19 @@ fn the_upper_arms_motion_continues_between_communication_points() {
 
 #[test]
 fn a_turning_upper_arm_leaves_the_forearm_behind() {
-    // Muscles off, lossless joints, the upper arm hanging and the elbow at
-    // 0.3 rad: when the upper arm starts to turn forward at 4 rad/s², the
-    // forearm's absolute flexion ψ = q + θe answers only to gravity and to
-    // the elbow centre's push (L·q̈ forward, a d'Alembert load on the centre
-    // of mass), so the elbow angle's acceleration is that minus q̈: the
-    // elbow opens as the upper arm swings ahead of the forearm.
+    // Muscles off, lossless joints, the upper arm hanging and turning
+    // forward (2 rad/s, 4 rad/s²), the elbow at 0.3 rad, the forearm
+    // pronated 0.5 rad (the flat hand makes the elbow's inertia depend on
+    // it): the forearm's absolute flexion ψ = q + θe answers only to gravity
+    // and to the elbow centre's acceleration (L·q̈ forward, L·q̇² up the
+    // upper arm: a d'Alembert load on the centre of mass), and the
+    // pronation to the centrifugal term of ψ̇. The model's rates equal
+    // these equations written out; the elbow opens as the upper arm swings
+    // ahead of the forearm.
     let mut p = passive_parameters();
     p.elbow_angle_start = 0.3;
-    let start = Inputs::holding(0.3, 0.0);
+    p.forearm_angle_start = 0.5;
+    let start = Inputs::holding(0.3, 0.5);
     let mut arm = Arm::initialized(p, start, 0.0).unwrap();
     let physics = arm.physics().clone();
     let lossless = |joint: PassiveJoint| PassiveJoint {
@@ -108,64 +112,122 @@ fn a_turning_upper_arm_leaves_the_forearm_behind() {
         friction_moment: 0.0,
         ..joint
     };
-    let elbow_joint = lossless(physics.elbow_joint);
-    arm.set_joints(elbow_joint, lossless(physics.forearm_joint));
-    let acceleration = 4.0;
+    let (elbow_joint, forearm_joint) = (
+        lossless(physics.elbow_joint),
+        lossless(physics.forearm_joint),
+    );
+    arm.set_joints(elbow_joint, forearm_joint);
+    let (rate, acceleration) = (2.0, 4.0);
     let turning = UpperArmMotion {
         flexion: 0.0,
-        flexion_velocity: 0.0,
+        flexion_velocity: rate,
         flexion_acceleration: acceleration,
     };
     arm.set_inputs(with_upper_arm(start, turning)).unwrap();
-    let elbow_before = arm.state().elbow_angle;
+    let (elbow_before, forearm) = (arm.state().elbow_angle, arm.state().forearm_angle);
     let rates = arm.rates(arm.time(), arm.state(), None);
     let segments = physics.segments;
-    let (inertia, _) = segments.elbow_inertia(0.0);
+    let length = segments.upper_arm_length;
+    // I(θp) = I_sym + ΔI·cos²θp, I′ = −2ΔI·sin θp·cos θp.
+    let variation = segments.elbow_inertia_pronation_variation;
+    let inertia = segments.elbow_inertia_axisymmetric + variation * forearm.cos().powi(2);
+    let slope = -2.0 * variation * forearm.sin() * forearm.cos();
     let psi = elbow_before;
-    let push = -segments.mass_moment * segments.upper_arm_length * acceleration * psi.cos();
-    let weight = -segments.mass_moment * GRAVITY * psi.sin();
-    let joint = elbow_joint.moment(psi, 0.0);
-    let expected = (push + weight + joint) / inertia - acceleration;
+    // Effective gravity g − a_E = (−L·q̈, 0, −g − L·q̇²) along the hand's
+    // direction of motion (cos ψ, 0, sin ψ).
+    let generalised = segments.mass_moment
+        * (-length * acceleration * psi.cos() - (GRAVITY + length * rate * rate) * psi.sin())
+        + elbow_joint.moment(psi, 0.0);
+    let expected_elbow = generalised / inertia - acceleration;
+    let expected_forearm = (forearm_joint.moment(forearm, 0.0) + 0.5 * slope * rate * rate)
+        / segments.forearm_axial_inertia;
     assert!(
-        (rates.elbow_velocity - expected).abs() < 1e-9 * expected.abs(),
-        "{} vs {expected}",
+        (rates.elbow_velocity - expected_elbow).abs() < 1e-9 * expected_elbow.abs(),
+        "{} vs {expected_elbow}",
         rates.elbow_velocity
     );
+    assert!(
+        (rates.forearm_velocity - expected_forearm).abs() < 1e-9 * expected_forearm.abs(),
+        "{} vs {expected_forearm}",
+        rates.forearm_velocity
+    );
     arm.advance(0.05).unwrap();
-    // The model continued the turn: q = ½·q̈·t².
+    // The model continued the turn: q = q̇·t + ½·q̈·t².
     let upper_arm = arm.upper_arm_at(arm.time());
-    assert!((upper_arm.flexion - 0.5 * acceleration * 0.05 * 0.05).abs() < 1e-12);
+    let expected_flexion = rate * 0.05 + 0.5 * acceleration * 0.05 * 0.05;
+    assert!((upper_arm.flexion - expected_flexion).abs() < 1e-12);
     assert!(arm.state().elbow_angle < elbow_before);
 }
 
 #[test]
-fn the_biarticular_muscles_follow_the_shoulder_as_it_moves() {
-    // Relaxed and still at the elbow, the arm raised: BIClong shortens and
-    // TRIlong lengthens with the shoulder as in the muscle set taken there,
-    // and while the shoulder turns their speed adds −r_s·q̇.
-    let start = Inputs::holding(1.0, 0.0);
-    let mut arm = Arm::initialized(Parameters::relaxed(1.0), start, 0.0).unwrap();
-    let raised = UpperArmMotion {
-        flexion: 1.2,
-        flexion_velocity: 0.0,
+fn other_inputs_and_a_saved_state_leave_the_upper_arm_going() {
+    // The host sets the upper arm's motion once, then changes only the
+    // elbow target: the upper arm goes on from where it is, not from the
+    // angle set. A snapshot taken mid-swing continues the same way.
+    let hold = Inputs::holding(1.0, 0.0);
+    let p = Parameters {
+        elbow_angle_start: 1.0,
+        ..Parameters::default()
+    };
+    let swing = UpperArmMotion {
+        flexion: 0.0,
+        flexion_velocity: 1.0,
         flexion_acceleration: 0.0,
     };
+    let mut arm = Arm::initialized(p, with_upper_arm(hold, swing), 0.0).unwrap();
+    arm.advance(0.3).unwrap();
+    arm.set_inputs(with_upper_arm(Inputs::holding(1.2, 0.0), swing))
+        .unwrap();
+    let snapshot = arm.snapshot();
+    arm.advance(0.2).unwrap();
+    assert!((arm.upper_arm_at(arm.time()).flexion - 0.5).abs() < 1e-12);
+    let mut restored = Arm::from_snapshot(snapshot).unwrap();
+    restored.advance(0.2).unwrap();
+    assert_eq!(restored.state(), arm.state());
+    assert_eq!(
+        restored.upper_arm_at(restored.time()),
+        arm.upper_arm_at(arm.time())
+    );
+}
+
+#[test]
+fn the_biarticular_muscles_follow_the_shoulder_as_it_moves() {
+    // Relaxed (active state 0, passive tension only) and still, the arm
+    // raised by the input: the tension output of each muscle is that of the
+    // muscle set taken at the raised shoulder (BIClong shorter, TRIlong
+    // longer than hanging), and while the shoulder turns their speed adds
+    // −r_s·q̇.
+    let start = Inputs::holding(1.0, 0.0);
+    let mut arm = Arm::initialized(Parameters::relaxed(1.0), start, 0.0).unwrap();
+    let hanging = arm.outputs().force;
+    let raised = UpperArmMotion::held(1.2);
     arm.set_inputs(with_upper_arm(start, raised)).unwrap();
     let state = *arm.state();
-    let physics = arm.physics();
-    let pose = activearm::model::muscle::Pose::new(state.elbow_angle, state.forearm_angle);
-    let moving = physics.paths().at_pose(&pose, 1.2);
+    let force = arm.outputs().force;
     let taken = muscles_at_shoulder_flexion(1.2);
-    for id in [MuscleId::BIClong, MuscleId::TRIlong, MuscleId::BRA] {
-        let expected = taken[id.index()]
-            .path()
-            .at(state.elbow_angle, state.forearm_angle);
-        assert!((moving[id.index()].length - expected.length).abs() < 1e-15);
+    for muscle in &taken {
+        let path = muscle.path().at(state.elbow_angle, state.forearm_angle);
+        let velocity = -(path.elbow_moment_arm * state.elbow_velocity
+            + path.forearm_moment_arm * state.forearm_velocity);
+        let expected = muscle_force(muscle, 0.0, path.length, velocity, 1.0).tension;
+        let m = muscle.id().index();
+        assert!(
+            (force[m] - expected).abs() <= 1e-12 * expected.abs().max(1.0),
+            "{:?}: {} vs {expected}",
+            muscle.id(),
+            force[m]
+        );
     }
+    let (bic, tri) = (MuscleId::BIClong.index(), MuscleId::TRIlong.index());
+    assert!(force[tri] > hanging[tri], "TRIlong lengthens");
+    assert!(
+        force[bic] < hanging[bic] || hanging[bic] == 0.0,
+        "BIClong shortens"
+    );
     // Active (the default's resting tone), TRIlong pulls harder while the
     // shoulder turns forward: it lengthens (r_s < 0), and its active force
     // rises on the force-velocity curve's eccentric side.
-    let still = physics.muscles()[MuscleId::TRIlong.index()];
+    let still = arm.physics().muscles()[MuscleId::TRIlong.index()];
     let r_s = still.shoulder_moment_arm_at(1.2);
     assert!(r_s < 0.0);
     let turning = Inputs {

@@ -11,7 +11,9 @@ Scenario format (TOML; see scenarios/README.md for the full description):
                                      # or a table mode -> sample
     [let]         name = number      # scenario variables; any value written
                                      # "=expression" is computed from them
-    [parameters]  name = value       # start values of parameters
+    [parameters]  name = value       # start values of parameters (an input
+                                     # named here, e.g. shoulder.flexion, is
+                                     # held at that value over the run)
     [inputs]      name = value       # initial input values
     [[changes]]   time, input, value, ramp (s, 0 = step)
     [[triggers]]  when (variable), within (tolerance), of (number or variable),
@@ -373,7 +375,12 @@ class Fmu:
                           modelIdentifier=md.coSimulation.modelIdentifier,
                           instanceName=instance)
         all_parameters = {**scenario.parameters, **(parameters or {})}
-        initial = {**scenario.inputs, **(inputs or {})}
+        # A "parameter" that is an input (shoulder.flexion, an input since
+        # issue 12) is an initial input value held over the run: the inputs
+        # are set at every step.
+        held = {n: v for n, v in all_parameters.items() if n in self.input_names}
+        all_parameters = {n: v for n, v in all_parameters.items() if n not in held}
+        initial = {**held, **scenario.inputs, **(inputs or {})}
         schedule = Inputs(scenario, {**{n: float(self.variables[n].start or 0.0)
                                         for n in self.input_names}, **initial})
         out_refs = [self.variables[n].valueReference for n in self.outputs]

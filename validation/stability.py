@@ -43,7 +43,7 @@ SPEC = runner.SCENARIO_DIR / "stability.toml"
 class Case:
     mode: str
     neural_delay: float
-    posture: dict          # start values (parameters) and cocontraction (input)
+    posture: dict          # start values: parameters, and the inputs shoulder.flexion and cocontraction
     elbow_pp: float = math.nan
     forearm_pp: float = math.nan
     held: bool = False

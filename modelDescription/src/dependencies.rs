@@ -1,8 +1,9 @@
 //! Direct feedthrough of the outputs: which inputs an output depends on at
 //! the same communication point (ModelStructure/Outputs).
 //!
-//! Angles and velocities are states: no input reaches them without a step. The PID signals read the angle error, so they depend
-//! on their DOF's target. Each muscle's excitation is co-contraction plus the
+//! Angles and velocities are states: no input reaches them without a step.
+//! The PID signals read the angle error, so they depend on their DOF's
+//! target. Each muscle's excitation is co-contraction plus the
 //! role-signed PID signals (paper mode) or the voluntary servo's allocation
 //! of both joints' moments (human mode), so it depends on both targets; with
 //! the direct setting (no activation dynamics, no neural delay) the active

@@ -12,7 +12,8 @@ type Html = Writer<Vec<u8>>;
 const OVERVIEW: &[&str] = &[
     "ActiveArm is a two-degree-of-freedom model of a human right forearm: elbow \
      flexion/extension and forearm pronation/supination, with the upper arm held by \
-     the host (its flexion is a parameter, its acceleration from vehicle motion an input).",
+     the host (its flexion, rate and acceleration and the shoulder's acceleration from \
+     vehicle motion are inputs).",
     "Nine Hill-type muscles act on the two joints: biceps long and short head, triceps \
      long, lateral and medial head, brachialis, brachioradialis, pronator teres and \
      supinator. Their properties and paths (moment arms) follow the MoBL-ARMS model \

@@ -275,8 +275,8 @@ pub struct Arm {
     /// the trajectory.
     anchor_state: State,
     anchor_time: f64,
-    /// When the inputs were last set: the upper arm's motion continues
-    /// from there ([`UpperArmMotion::after`]).
+    /// When the upper arm's motion (its three inputs) was last set: it
+    /// continues from there ([`UpperArmMotion::after`]).
     inputs_time: f64,
     /// The controller's commands of the last neural delay, recorded at the
     /// start of every internal step.
@@ -806,8 +806,13 @@ impl Arm {
         if inputs != self.inputs {
             // New inputs act from now on: the trajectory restarts here.
             self.mark_restart();
+            // The upper arm's motion continues from when it was last set:
+            // other inputs changing leave it going (the host's copy of its
+            // three values stays the one it set).
+            if inputs.upper_arm() != self.inputs.upper_arm() {
+                self.inputs_time = self.time;
+            }
             self.inputs = inputs;
-            self.inputs_time = self.time;
             self.invalidate_outputs();
         }
         Ok(())

@@ -36,23 +36,42 @@ impl UpperArmMotion {
         }
     }
 
-    /// The motion `elapsed` seconds on, at constant acceleration; the angle
-    /// and the rate are kept within `flexion_range` and the accepted rate,
-    /// so that a long communication step cannot carry them anywhere absurd.
+    /// The motion `elapsed` seconds on, at constant acceleration until the
+    /// rate reaches the accepted limit (then at that rate), and held still
+    /// where the angle reaches `flexion_range`: so a long communication step
+    /// cannot carry it anywhere absurd, and angle, rate and acceleration
+    /// always agree.
     pub fn after(&self, elapsed: f64, flexion_range: (f64, f64)) -> Self {
         if elapsed == 0.0 {
             return *self;
         }
-        let a = self.flexion_acceleration;
-        let velocity = self.flexion_velocity + a * elapsed;
-        UpperArmMotion {
-            flexion: (self.flexion + elapsed * (self.flexion_velocity + 0.5 * a * elapsed))
-                .clamp(flexion_range.0, flexion_range.1),
-            flexion_velocity: velocity.clamp(
-                -MAX_SHOULDER_FLEXION_VELOCITY,
-                MAX_SHOULDER_FLEXION_VELOCITY,
-            ),
-            flexion_acceleration: a,
+        let (q, w, a) = (
+            self.flexion,
+            self.flexion_velocity,
+            self.flexion_acceleration,
+        );
+        let limit = MAX_SHOULDER_FLEXION_VELOCITY;
+        let free = w + a * elapsed;
+        let moving = if free.abs() <= limit {
+            UpperArmMotion {
+                flexion: q + elapsed * (w + 0.5 * a * elapsed),
+                flexion_velocity: free,
+                flexion_acceleration: a,
+            }
+        } else {
+            // Reaches ±limit after (±limit − w)/a, then goes on at it.
+            let rate = limit.copysign(free);
+            let ramp = ((rate - w) / a).clamp(0.0, elapsed);
+            UpperArmMotion {
+                flexion: q + ramp * (w + 0.5 * a * ramp) + rate * (elapsed - ramp),
+                flexion_velocity: rate,
+                flexion_acceleration: 0.0,
+            }
+        };
+        if (flexion_range.0..=flexion_range.1).contains(&moving.flexion) {
+            moving
+        } else {
+            UpperArmMotion::held(moving.flexion.clamp(flexion_range.0, flexion_range.1))
         }
     }
 
@@ -93,10 +112,21 @@ mod tests {
         let rate = (m.after(t + h, range).flexion - m.after(t - h, range).flexion) / (2.0 * h);
         assert!((rate - m.after(t, range).flexion_velocity).abs() < 1e-8);
         assert_eq!(m.after(0.0, range), m);
-        // A very long step stops at the range and at the accepted rate.
+        // A long step: at the accepted rate from when it is reached, the
+        // angle going on linearly; at the range's end it stops.
+        let fast = UpperArmMotion {
+            flexion: 0.0,
+            flexion_velocity: 90.0,
+            flexion_acceleration: 1000.0,
+        };
+        let wide = (-1e3, 1e3);
+        let later = fast.after(0.02, wide);
+        assert_eq!(later.flexion_velocity, MAX_SHOULDER_FLEXION_VELOCITY);
+        assert_eq!(later.flexion_acceleration, 0.0);
+        // 10 ms to reach 100 rad/s (0.95 rad), then 10 ms at it (1 rad).
+        assert!((later.flexion - 1.95).abs() < 1e-12, "{}", later.flexion);
         let far = m.after(1e3, range);
-        assert_eq!(far.flexion, -3.0);
-        assert_eq!(far.flexion_velocity, -MAX_SHOULDER_FLEXION_VELOCITY);
+        assert_eq!(far, UpperArmMotion::held(-3.0));
     }
 
     #[test]

@@ -104,15 +104,15 @@ def test_the_upper_arm_moves_as_an_input(fmu_path, model_description):
     start = {"elbow.angle_start": 1.4, "elbow.target": 1.4}
     result = simulate_fmu(fmu_path, stop_time=1.5, output_interval=1e-3, input=signals,
                           start_values=start,
-                          output=["elbow.angle", "hand.position.x", "hand.position.z",
-                                  "force.BIClong", "force.TRIlong"])
-    total = result["elbow.angle"][-1] + 0.75
-    direction = np.arctan2(result["hand.position.x"][-1], -result["hand.position.z"][-1])
-    assert abs(direction - total) < 1e-9
+                          output=["elbow.angle", "hand.position.x", "hand.position.z"])
+    # Mid-raise (0.25 s: q = 3/32 rad) and at the end (0.75 rad).
+    for index, shoulder in ((250, 0.5 * a * 0.25 ** 2), (-1, 0.75)):
+        total = result["elbow.angle"][index] + shoulder
+        direction = np.arctan2(result["hand.position.x"][index],
+                               -result["hand.position.z"][index])
+        assert abs(direction - total) < 1e-9, (index, direction, total)
     deviation = np.max(np.abs(result["elbow.angle"] - 1.4))
     assert 1e-3 < deviation < 0.1, deviation
-    # Raised, the biceps' long head is shorter and the long triceps longer.
-    assert result["force.TRIlong"][-1] != result["force.TRIlong"][0]
 
     raised = simulate_fmu(fmu_path, stop_time=0.5, output_interval=1e-3,
                           start_values={**start, "shoulder.flexion": 0.75},
