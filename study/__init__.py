@@ -1,0 +1,1 @@
+"""Population studies of the ActiveArm FMU on Dask (study/README.md)."""

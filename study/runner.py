@@ -1,0 +1,170 @@
+"""The worker side of a study: a task runs a chunk of runs in one FMU
+instance, reset with fmi2Reset between runs (re-instantiated only after a
+run that leaves it unusable). Plain data in, plain data out, so that a task
+runs on any Dask worker that has fmpy and numpy."""
+
+import hashlib
+import os
+import tempfile
+import time
+import zipfile
+
+import numpy as np
+from fmpy import read_model_description
+from fmpy.fmi2 import FMU2Slave, fmi2Real, fmi2True, fmi2ValueReference
+
+from validation.runner import capturing_callbacks
+
+from .metrics import compute_metrics
+
+#: Extracted FMUs of this worker process, by the archive's digest.
+_EXTRACTED = {}
+
+
+def _extracted(fmu_bytes):
+    """The FMU unpacked once per worker process (the archive travels to the
+    workers with the task, so no shared file system is needed)."""
+    digest = hashlib.sha256(fmu_bytes).hexdigest()
+    if digest not in _EXTRACTED:
+        directory = tempfile.mkdtemp(prefix=f"activearm-study-{digest[:8]}-")
+        archive = os.path.join(directory, "model.fmu")
+        with open(archive, "wb") as f:
+            f.write(fmu_bytes)
+        with zipfile.ZipFile(archive) as z:
+            z.extractall(directory)
+        _EXTRACTED[digest] = (directory, read_model_description(archive))
+    return _EXTRACTED[digest]
+
+
+class Simulator:
+    """One FMU instance reused for many runs."""
+
+    def __init__(self, fmu_bytes):
+        self.directory, self.md = _extracted(fmu_bytes)
+        self.variables = {v.name: v for v in self.md.modelVariables}
+        self.messages = []
+        self.callbacks = capturing_callbacks(self.messages)
+        self.slave = None
+        self.instances = 0
+
+    def _instance(self):
+        if self.slave is None:
+            self.instances += 1
+            self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self.directory,
+                                   modelIdentifier=self.md.coSimulation.modelIdentifier,
+                                   instanceName=f"study{self.instances}")
+            self.slave.instantiate(callbacks=self.callbacks)
+        return self.slave
+
+    def _discard(self):
+        try:
+            self.slave.freeInstance()
+        except Exception:  # noqa: BLE001 - an instance in error may refuse it
+            pass
+        self.slave = None
+
+    def _set(self, slave, name, value):
+        if name not in self.variables:
+            raise ValueError(f"the FMU has no variable {name!r}")
+        v = self.variables[name]
+        if v.type == "Real":
+            slave.setReal([v.valueReference], [float(value)])
+        elif v.type == "Boolean":
+            slave.setBoolean([v.valueReference], [bool(value)])
+        else:
+            slave.setInteger([v.valueReference], [int(value)])
+
+    def run(self, spec, settings, pulses):
+        """One run: returns (metrics dict, history dict or None, the time
+        spent in the FMU's initialization and steps, s). Raises on any
+        failure (the FMU's last error message in it)."""
+        parameters, inputs, pulse = settings
+        slave = self._instance()
+        first_message = len(self.messages)
+        clock = time.perf_counter
+        try:
+            slave.setupExperiment(startTime=0.0, stopTime=spec["stop_time"])
+            for name, value in {**parameters, **inputs}.items():
+                self._set(slave, name, value)
+            # The FMU's own compute: initialization (settling, stability
+            # analysis) and the steps, timed around those calls.
+            started = clock()
+            slave.enterInitializationMode()
+            slave.exitInitializationMode()
+            compute = clock() - started
+            step, steps = spec["step"], int(round(spec["stop_time"] / spec["step"]))
+            every = max(1, int(round(spec["history_interval"] / step)))
+            # The value references and buffers of the calls made every step,
+            # built once (fmpy's getReal/setReal build them per call).
+            read = [self.variables["elbow.angle"].valueReference] + [
+                self.variables[n].valueReference for n in spec["history"]]
+            read_refs = (fmi2ValueReference * len(read))(*read)
+            values = (fmi2Real * len(read))()
+            times = np.arange(steps + 1) * step
+            if pulse is not None:
+                table_times, table_values = pulses[pulse["file"]]
+                pulse_ref = (fmi2ValueReference * 1)(self.variables[pulse["input"]].valueReference)
+                pulse_values = float(pulse["scale"]) * np.interp(
+                    times - float(pulse["onset"]), table_times, table_values, left=0.0)
+                pulse_value = (fmi2Real * 1)()
+            angles = np.empty(steps + 1)
+            history = {n: [] for n in ["time", *spec["history"]]}
+            component = slave.component
+            for k in range(steps + 1):
+                slave.fmi2GetReal(component, read_refs, len(read), values)
+                angles[k] = values[0]
+                if spec["history"] and k % every == 0:
+                    history["time"].append(float(times[k]))
+                    for name, value in zip(spec["history"], values[1:]):
+                        history[name].append(value)
+                if k == steps:
+                    break
+                if pulse is not None:
+                    pulse_value[0] = pulse_values[k]
+                    slave.fmi2SetReal(component, pulse_ref, 1, pulse_value)
+                started = clock()
+                slave.fmi2DoStep(component, float(times[k]), step, fmi2True)
+                compute += clock() - started
+            slave.reset()
+        except Exception as error:
+            errors = [m[3] for m in self.messages[first_message:] if m[1] in ("ERROR", "FATAL")]
+            self._discard()
+            detail = f" ({errors[-1]})" if errors else ""
+            raise RuntimeError(f"{error}{detail}") from error
+        target = float(inputs.get("elbow.target", self._start("elbow.target")))
+        recorded = bool(spec["history"])
+        metrics = compute_metrics(spec["metrics"], times, angles,
+                                  target, float(pulse["onset"]) if pulse else 0.0)
+        return metrics, (history if recorded else None), compute
+
+    def _start(self, name):
+        return float(self.variables[name].start)
+
+
+#: The Simulator of this worker process, reused by every task it runs.
+_SIMULATORS = {}
+
+
+def run_chunk(fmu_bytes, spec, chunk):
+    """Runs `chunk`, a list of (run id, design point, settings); returns a
+    list of result dicts (status "ok" or "failed" with its error). The
+    process's simulator, and so its FMU instance, serves every task."""
+    key = hashlib.sha256(fmu_bytes).hexdigest()
+    if key not in _SIMULATORS:
+        _SIMULATORS[key] = Simulator(fmu_bytes)
+    simulator = _SIMULATORS[key]
+    results = []
+    for run_id, point, settings in chunk:
+        started = time.perf_counter()
+        result = {"run_id": run_id, "design": point}
+        try:
+            metrics, history, compute = simulator.run(spec, settings, spec["pulses"])
+            result.update(status="ok", error="", metrics=metrics, history=history,
+                          compute_s=compute)
+        except Exception as error:  # noqa: BLE001 - recorded, the study goes on
+            result.update(status="failed", error=str(error), metrics={}, history=None,
+                          compute_s=float("nan"))
+        result["wall_s"] = time.perf_counter() - started
+        result["instances"] = simulator.instances
+        results.append(result)
+    return results

@@ -1,0 +1,201 @@
+"""Population studies on Dask (issue 13): the design, a study on a local
+cluster of 2 workers (failed runs recorded, results deterministic,
+resumable) and on a scheduler and a worker started as separate processes
+on loopback. Bounded in time: small studies of short runs."""
+
+import shutil
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from study import config, design
+from study.__main__ import main, run_study
+from study import summary
+
+ROOT = Path(__file__).resolve().parents[2]
+EXAMPLE = ROOT / "examples" / "braking_population" / "study.toml"
+PYTHON_BIN = Path(sys.executable).parent
+
+SMALL = """
+name = "small"
+stop_time = 1.0
+step = 0.002
+seed = 7
+history = ["elbow.angle"]
+history_interval = 0.02
+group_by = ["occupant"]
+
+[design]
+kind = "lhs"
+samples = 3
+grid = ["occupant", "neural_delay"]
+
+[scenario]
+parameters = {{ "elbow.angle_start" = 1.0 }}
+inputs = {{ "elbow.target" = 1.0 }}
+pulse = {{ file = "data/pulses/emergency_braking.csv", input = "shoulder.acceleration.x", scale = -1.0, onset = 0.2 }}
+
+[[factors]]
+name = "occupant"
+levels = {{ relaxed = {{ cocontraction = 0.0 }}, braced = {{ cocontraction = 0.3 }} }}
+
+[[factors]]
+name = "neural_delay"
+values = [0.025, {bad_delay}]
+
+[[factors]]
+name = "muscle.strength_scale"
+range = [0.8, 1.2]
+"""
+
+
+def write_study(directory, bad_delay=5.0):
+    path = Path(directory) / "small.toml"
+    path.write_text(SMALL.format(bad_delay=bad_delay))
+    return config.load(path)
+
+
+def test_the_example_design_is_the_grid_crossed_with_a_latin_hypercube():
+    study = config.load(EXAMPLE)
+    runs = design.runs(study)
+    assert runs == design.runs(config.load(EXAMPLE)), "the same file and seed"
+    assert len(runs) == 3 * 2 * 6
+    cells = {(r["body.preset"], r["occupant"]) for r in runs}
+    assert cells == {(b, o) for b in (2, 3, 4) for o in ("relaxed", "braced")}
+    # Latin hypercube: in each cell, one sample in each sixth of each range.
+    for b, o in cells:
+        points = [r for r in runs if (r["body.preset"], r["occupant"]) == (b, o)]
+        delays = sorted(int((r["neural_delay"] - 0.02) / 0.005) for r in points)
+        strengths = sorted(int((r["muscle.strength_scale"] - 0.8) / (0.4 / 6)) for r in points)
+        assert delays == list(range(6)) and strengths == list(range(6))
+    # Another seed, another hypercube.
+    study.seed += 1
+    assert design.runs(study) != runs
+    # A level's settings and the pulse reach the run.
+    parameters, inputs, pulse = design.settings(study, runs[0])
+    assert parameters["body.preset"] in (2, 3, 4)
+    assert parameters["cocontraction"] in (0.0, 0.3)
+    assert pulse["input"] == "shoulder.acceleration.x" and pulse["scale"] == -1.0
+
+
+def test_normal_samples_stay_within_their_bounds(tmp_path):
+    path = tmp_path / "normal.toml"
+    path.write_text("""
+name = "normal"
+seed = 3
+[design]
+kind = "random"
+samples = 200
+[[factors]]
+name = "muscle.strength_scale"
+distribution = { kind = "normal", mean = 1.0, sd = 0.2, min = 0.8, max = 1.3 }
+""")
+    values = np.array([r["muscle.strength_scale"] for r in design.runs(config.load(path))])
+    assert values.min() >= 0.8 and values.max() <= 1.3
+    assert abs(np.median(values) - 1.0) < 0.06
+
+
+def test_a_study_runs_on_a_local_cluster_and_resumes(tmp_path):
+    study = write_study(tmp_path)
+    output = tmp_path / "out"
+    runs, info = run_study(study, output, workers=2, progress=False)
+    assert info == {**info, "ran": 12, "skipped": 0}
+    assert list(runs["run_id"]) == list(range(12))
+    # The runs with the out-of-range delay fail with the FMU's message, the
+    # others finish; the study went on.
+    bad = runs["design.neural_delay"] == 5.0
+    assert (runs.loc[bad, "status"] == "failed").all()
+    assert runs.loc[bad, "error"].str.contains("neural_delay").all()
+    good = runs[~bad]
+    assert (good["status"] == "ok").all()
+    assert good["metric.first_motion"].eq(1.0).all(), "the forearm swings into flexion"
+    braced = good[good["design.occupant"] == "braced"]["metric.peak_elbow_deviation"]
+    relaxed = good[good["design.occupant"] == "relaxed"]["metric.peak_elbow_deviation"]
+    assert braced.max() < relaxed.min()
+    # One FMU instance per worker process served every run (reset between
+    # runs), a new one only after a failed run left it unusable.
+    assert good["instances"].max() <= 1 + bad.sum()
+    histories = pd.read_parquet(output / "histories.parquet")
+    assert set(histories["run_id"]) == set(good["run_id"])
+    assert len(histories) == len(good) * 51
+    # A rerun skips every finished run (failed ones too) and changes nothing.
+    again, info = run_study(study, output, workers=2, progress=False)
+    assert info["ran"] == 0 and info["skipped"] == 12
+    pd.testing.assert_frame_equal(again, runs)
+    # Losing a part: only its runs run again, with the same results.
+    part = sorted((output / "parts").glob("*.parquet"))[1]
+    lost = set(pd.read_parquet(part)["run_id"])
+    part.unlink()
+    resumed, info = run_study(study, output, workers=2, progress=False)
+    assert info["ran"] == len(lost)
+    metrics = [c for c in runs.columns if c.startswith("metric.") or c.startswith("design.")]
+    pd.testing.assert_frame_equal(resumed[metrics], runs[metrics])
+    # Another version of the study may not resume these results.
+    changed = write_study(tmp_path, bad_delay=6.0)
+    with pytest.raises(config.StudyError, match="another version"):
+        run_study(changed, output, workers=2, progress=False)
+    # The summary: a row per group, the corridors and the sensitivity.
+    text = summary.write(study, output, runs)
+    assert "occupant braced" in text and "occupant relaxed" in text
+    assert (output / "corridors.png").exists() and (output / "sensitivity.png").exists()
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_a_study_runs_on_a_scheduler_and_worker_of_their_own(tmp_path):
+    # A scheduler and a worker as separate processes, as on a company
+    # cluster: the worker starts in an empty folder (the study's code and the
+    # FMU reach it through the scheduler, not the file system).
+    port = free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    workdir = tmp_path / "worker"
+    workdir.mkdir()
+    scheduler = subprocess.Popen(
+        [str(PYTHON_BIN / "dask"), "scheduler", "--host", "127.0.0.1", "--port", str(port),
+         "--no-dashboard"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    worker = None
+    try:
+        worker = subprocess.Popen(
+            [str(PYTHON_BIN / "dask"), "worker", address, "--nworkers", "1", "--nthreads", "1",
+             "--no-dashboard", "--local-directory", str(workdir)],
+            cwd=workdir, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        from dask.distributed import Client
+        deadline = time.monotonic() + 60
+        while True:
+            try:
+                with Client(address, timeout="5s") as client:
+                    if client.nthreads():
+                        break
+            except OSError:
+                pass
+            assert time.monotonic() < deadline, "scheduler and worker did not come up"
+            time.sleep(0.5)
+        path = write_study(tmp_path, bad_delay=0.04).path
+        output = tmp_path / "remote"
+        assert main([str(path), "--scheduler", address, "--output", str(output),
+                     "--no-plots"]) == 0
+        runs = pd.read_parquet(output / "runs.parquet")
+        assert len(runs) == 12 and (runs["status"] == "ok").all()
+        # The same results as on a local cluster.
+        local, _ = run_study(config.load(path), tmp_path / "local", workers=2, progress=False)
+        metrics = [c for c in runs.columns if c.startswith("metric.")]
+        pd.testing.assert_frame_equal(runs[metrics], local[metrics])
+    finally:
+        for process in (worker, scheduler):
+            if process is not None:
+                process.terminate()
+                try:
+                    process.wait(timeout=20)
+                except subprocess.TimeoutExpired:
+                    process.kill()
+        shutil.rmtree(workdir, ignore_errors=True)
