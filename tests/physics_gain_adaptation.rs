@@ -182,3 +182,150 @@ fn a_hold_near_the_reserve_with_cocontraction_is_stable() {
         );
     }
 }
+
+/// Peak-to-peak (rad) of the elbow angle over each window [from, to) s of
+/// a hold at 60° under a 1 g braking that ramps on over 0.15 s from 0.5 s
+/// (scenario 6), relaxed; and the arm as initialized.
+fn braking_swing(neural_delay: f64, gains: Option<f64>, windows: &[(f64, f64)]) -> (Arm, Vec<f64>) {
+    let start = std::f64::consts::FRAC_PI_3;
+    let mut p = Parameters::default();
+    p.neural_delay = neural_delay;
+    p.elbow_angle_start = start;
+    // `Some(f)`: human mode's feedback gains times f, as given (no
+    // adaptation); `None`: adapted.
+    if let Some(factor) = gains {
+        p.controller_adapt_gains = false;
+        for g in [&mut p.human_pid_elbow, &mut p.human_pid_forearm] {
+            g.kp *= factor;
+            g.ki *= factor;
+            g.kd *= factor;
+        }
+    }
+    let hold = Inputs::holding(start, 0.0);
+    let mut arm = Arm::initialized(p, hold, 0.0).unwrap();
+    let initialized = arm.clone();
+    let end = windows.iter().map(|w| w.1).fold(0.0, f64::max);
+    let mut spans = vec![(f64::INFINITY, f64::NEG_INFINITY); windows.len()];
+    let step = 1e-3;
+    for k in 0..(end / step).round() as usize {
+        let t = k as f64 * step;
+        let braking = -9.81 * ((t - 0.5) / 0.15).clamp(0.0, 1.0);
+        arm.set_inputs(Inputs {
+            shoulder_acceleration: [braking, 0.0, 0.0],
+            ..hold
+        })
+        .unwrap();
+        arm.advance(step).unwrap();
+        let angle = arm.outputs().elbow_angle;
+        for (span, window) in spans.iter_mut().zip(windows) {
+            if t >= window.0 && t < window.1 {
+                *span = (span.0.min(angle), span.1.max(angle));
+            }
+        }
+    }
+    (initialized, spans.iter().map(|s| s.1 - s.0).collect())
+}
+
+#[test]
+fn the_gains_hold_the_posture_under_braking_too() {
+    // Relaxed, elbow at 60°, 35 ms delay. With the feedback gains halved
+    // (what controller.adapt_gains chose from the start posture alone), the
+    // start's loop decays, but the hold under a sustained 1 g braking grows:
+    // the analysis says so and the swing after the braking's onset grows
+    // from one second to the next. The gains it chooses now hold it: the
+    // loaded hold decays, and so does the swing.
+    let windows = [(2.0, 3.0), (5.0, 6.0)];
+    let (given, swing) = braking_swing(0.035, Some(0.5), &windows);
+    let before = given.feedback_scale();
+    assert!(before.growth_rate < -1.0 && before.fore_aft_growth_rates[0] > 0.0);
+    let (adapted, adapted_swing) = braking_swing(0.035, None, &windows);
+    let chosen = adapted.feedback_scale();
+    assert!(chosen.growth_rate < -1.0, "{chosen:?}");
+    assert!(chosen.fore_aft_growth_rates[0] < 0.0, "{chosen:?}");
+    assert!(
+        swing[1] > swing[0] && swing[1] > 0.1,
+        "given gains: {swing:?}"
+    );
+    assert!(adapted_swing[1] < 0.005, "adapted: {adapted_swing:?}");
+}
+
+#[test]
+fn a_hold_that_would_grow_under_a_vehicle_load_is_warned_about() {
+    // The halved gains (no adaptation) at the 35 ms hold above: warned
+    // about the braking. With adaptation, the braking hold decays, but holding the
+    // elbow at 0.2 rad with 0.5 kg and the upper arm raised 0.5 rad the
+    // hold under a push (not adapted to) grows: warned about the push.
+    let start = std::f64::consts::FRAC_PI_3;
+    let given = Fmu::new();
+    let defaults = Parameters::default();
+    let (elbow, forearm) = (defaults.human_pid_elbow, defaults.human_pid_forearm);
+    for (name, value) in [
+        ("elbow.angle_start", start),
+        ("neural_delay", 0.035),
+        ("elbow.target", start),
+        ("human.pid.elbow.kp", 0.5 * elbow.kp),
+        ("human.pid.elbow.ki", 0.5 * elbow.ki),
+        ("human.pid.elbow.kd", 0.5 * elbow.kd),
+        ("human.pid.forearm.kp", 0.5 * forearm.kp),
+        ("human.pid.forearm.ki", 0.5 * forearm.ki),
+        ("human.pid.forearm.kd", 0.5 * forearm.kd),
+    ] {
+        assert_eq!(given.set_real(name, value), fmi2Status::fmi2OK, "{name}");
+    }
+    assert_eq!(
+        given.set_boolean("controller.adapt_gains", false),
+        fmi2Status::fmi2OK
+    );
+    assert_eq!(
+        given.initialize_allowing_instability(),
+        fmi2Status::fmi2Warning
+    );
+    assert!(
+        given.log.has(
+            fmi2Status::fmi2Warning,
+            &[
+                "fmi2ExitInitializationMode",
+                "fore-aft",
+                "under a braking",
+                "neural_delay = 0.035"
+            ]
+        ),
+        "{:?}",
+        given.log.entries()
+    );
+    let pushed = Fmu::new();
+    for (name, value) in [
+        ("elbow.angle_start", 0.2),
+        ("hand.payload_mass", 0.5),
+        ("shoulder.flexion", 0.5),
+        ("elbow.target", 0.2),
+    ] {
+        assert_eq!(pushed.set_real(name, value), fmi2Status::fmi2OK, "{name}");
+    }
+    assert_eq!(
+        pushed.initialize_allowing_instability(),
+        fmi2Status::fmi2Warning
+    );
+    assert!(
+        pushed.log.has(
+            fmi2Status::fmi2Warning,
+            &["fmi2ExitInitializationMode", "fore-aft", "under a push"]
+        ),
+        "{:?}",
+        pushed.log.entries()
+    );
+    assert!(!pushed
+        .log
+        .has(fmi2Status::fmi2Warning, &["under a braking"]));
+    // Braced, the 35 ms hold decays under both loads: no warning.
+    let braced = Fmu::new();
+    for (name, value) in [
+        ("elbow.angle_start", start),
+        ("neural_delay", 0.035),
+        ("elbow.target", start),
+        ("cocontraction", 0.3),
+    ] {
+        assert_eq!(braced.set_real(name, value), fmi2Status::fmi2OK, "{name}");
+    }
+    assert_eq!(braced.initialize_allowing_instability(), fmi2Status::fmi2OK);
+}

@@ -60,21 +60,26 @@ fn run(k: usize, duration: f64) -> Trace {
             fmi2Status::fmi2OK
         );
         assert_eq!(fmi2EnterInitializationMode(fmu.c), fmi2Status::fmi2OK);
-        // A payload may leave the start's hold unstable or slowly decaying:
-        // the stability analysis warns then, and the run must still be
-        // deterministic.
+        // A payload may leave the start's hold unstable or slowly decaying
+        // (or the hold under a vehicle load growing): the stability analysis
+        // warns then, and the run must still be deterministic.
         let status = fmi2ExitInitializationMode(fmu.c);
         assert!(
             status == fmi2Status::fmi2OK
                 || (status == fmi2Status::fmi2Warning
-                    && ["unstable", "decays only", "no reserve"]
-                        .iter()
-                        .any(|kind| {
-                            fmu.log.has(
-                                fmi2Status::fmi2Warning,
-                                &["fmi2ExitInitializationMode", kind],
-                            )
-                        })),
+                    && [
+                        "unstable",
+                        "decays only",
+                        "no reserve",
+                        "fore-aft vehicle load"
+                    ]
+                    .iter()
+                    .any(|kind| {
+                        fmu.log.has(
+                            fmi2Status::fmi2Warning,
+                            &["fmi2ExitInitializationMode", kind],
+                        )
+                    })),
             "{status:?}: {:?}",
             fmu.log.entries()
         );

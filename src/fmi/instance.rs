@@ -292,6 +292,38 @@ impl Instance {
         }
     }
 
+    /// A warning when the hold at the start posture, with the gains in
+    /// force, would grow under a sustained 1 g fore-aft vehicle load.
+    fn fore_aft_message(arm: &Arm) -> Option<String> {
+        let p = arm.parameters();
+        let rates = arm.feedback_scale().fore_aft_growth_rates;
+        let growing: Vec<String> = [("braking", "-"), ("push", "+")]
+            .iter()
+            .zip(rates)
+            .filter(|(_, rate)| *rate > 0.0)
+            .map(|((name, sign), rate)| {
+                format!("{rate:.3} 1/s under a {name} (shoulder.acceleration.x {sign}9.81 m/s2)")
+            })
+            .collect();
+        if growing.is_empty() {
+            return None;
+        }
+        Some(format!(
+            "fmi2ExitInitializationMode: holding the start posture (elbow.angle_start = {}, \
+             forearm.angle_start = {}) under a sustained 1 g fore-aft vehicle load, the \
+             linearised closed loop with the feedback gains in force grows at {} \
+             (neural_delay = {} s, controller.mode = {:?}, cocontraction = {}): under such a \
+             pulse expect an elbow oscillation that grows instead of recovering. A shorter \
+             neural_delay or bracing (cocontraction) usually avoids it.",
+            p.elbow_angle_start,
+            p.forearm_angle_start,
+            growing.join(" and "),
+            p.neural_delay,
+            p.controller_mode,
+            arm.inputs().cocontraction
+        ))
+    }
+
     pub fn setup_experiment(&mut self, experiment: Experiment) -> Result<fmi2Status, String> {
         self.require(sm::SETUP_EXPERIMENT)?;
         experiment.validate()?;
@@ -320,6 +352,13 @@ impl Instance {
                 status
             }
             None => fmi2Status::fmi2OK,
+        };
+        let status = match Self::fore_aft_message(&arm) {
+            Some(message) => {
+                self.logger.warning(fmi2Status::fmi2Warning, &message);
+                fmi2Status::fmi2Warning
+            }
+            None => status,
         };
         self.arm = Some(arm);
         self.machine = MachineState::StepComplete;

@@ -36,14 +36,20 @@ use super::upper_arm::UpperArmMotion;
 /// tuned on the paper's experiments and are kept down to 0.3 1/s, as a
 /// higher demand would change them where the paper's figures were met.
 pub fn required_decay_rate(parameters: &Parameters) -> f64 {
-    let paper_as_tuned = parameters.controller_mode == ControllerMode::Paper
-        && parameters.neural_delay == 0.0
-        && !parameters.activation_dynamics_enabled;
-    if paper_as_tuned {
+    if is_paper_as_tuned(parameters) {
         0.3
     } else {
         1.0
     }
+}
+
+/// Paper mode without physiology (no neural delay, no activation
+/// dynamics): the paper's own configuration, whose gains were tuned on its
+/// experiments.
+fn is_paper_as_tuned(parameters: &Parameters) -> bool {
+    parameters.controller_mode == ControllerMode::Paper
+        && parameters.neural_delay == 0.0
+        && !parameters.activation_dynamics_enabled
 }
 
 /// Candidate factors (proportional and integral, derivative) on the
@@ -228,7 +234,22 @@ pub struct FeedbackScale {
     pub growth_rate: f64,
     /// The growth rate with the gains as given.
     pub given_growth_rate: f64,
+    /// The growth rates (1/s) with the chosen gains holding the start
+    /// posture under a sustained 1 g fore-aft vehicle load added to the
+    /// start inputs: braking (`shoulder.acceleration.x` −g) and a push (+g)
+    /// ([`FORE_AFT_LOADS`]). `controller.adapt_gains` asks the braking one
+    /// to decay too (outside the paper's own configuration); both are
+    /// warned about when they grow.
+    pub fore_aft_growth_rates: [f64; 2],
 }
+
+/// The sustained fore-aft vehicle loads (m/s², added to
+/// `shoulder.acceleration.x`) under which initialization also analyses the
+/// hold: a 1 g braking and a 1 g push. The start analysis does not see the
+/// loaded hold, whose equilibrium and muscle states differ: with a 35 ms
+/// delay a relaxed occupant holding the elbow at 60° decays at 1.3 1/s
+/// unloaded but grows at 0.18 1/s under the braking.
+pub const FORE_AFT_LOADS: [f64; 2] = [-super::GRAVITY, super::GRAVITY];
 
 impl FeedbackScale {
     /// The gains as given, not analysed.
@@ -237,6 +258,7 @@ impl FeedbackScale {
         forearm: GainFactors::ONE,
         growth_rate: f64::NAN,
         given_growth_rate: f64::NAN,
+        fore_aft_growth_rates: [f64::NAN; 2],
     };
 
     fn is_valid(&self) -> bool {
@@ -352,13 +374,47 @@ impl Arm {
         }
         let mut arm = Arm::new(parameters.clone(), holding_inputs, start_time)?;
         let given = analyse(&arm).growth_rate;
+        let required = required_decay_rate(&parameters);
+        // Outside the paper's own configuration the hold must also decay
+        // under a sustained 1 g braking ([`FORE_AFT_LOADS`]): the loaded
+        // hold's loop can grow where the start's decays.
+        let check_braking = !is_paper_as_tuned(&parameters);
+        let braking_growth = |scale: FeedbackScale| -> Result<f64, SetupError> {
+            if !check_braking {
+                return Ok(f64::NAN);
+            }
+            let mut loaded = holding_inputs;
+            loaded.shoulder_acceleration[0] += FORE_AFT_LOADS[0];
+            let loaded = Arm::with_feedback_scale(parameters.clone(), loaded, start_time, scale)?;
+            Ok(analyse(&loaded).growth_rate)
+        };
+        // The rank of a choice from its start growth and its braking hold's
+        // growth (1/s): negative = acceptable (the start decays at the
+        // required rate and, where checked, the braking hold decays). Not
+        // acceptable: first those whose start is, by their braking growth;
+        // then the others by their start growth alone (as without the
+        // braking check); a failed analysis last.
+        let rank = |growth: f64, braking: f64| -> f64 {
+            let start = growth + required;
+            if !growth.is_finite() {
+                f64::INFINITY
+            } else if start >= 0.0 {
+                start + 1e3
+            } else if !check_braking {
+                start
+            } else if braking.is_finite() {
+                braking.min(999.0)
+            } else {
+                999.0
+            }
+        };
         let mut best = FeedbackScale {
             growth_rate: given,
             given_growth_rate: given,
             ..FeedbackScale::GIVEN
         };
-        let required = required_decay_rate(&parameters);
-        let decays_enough = given < -required;
+        best.fore_aft_growth_rates[0] = braking_growth(best)?;
+        let decays_enough = rank(given, best.fore_aft_growth_rates[0]) < 0.0;
         if arm.parameters.controller_adapt_gains && !decays_enough {
             let factors: &[(f64, f64)] = match arm.parameters.controller_mode {
                 ControllerMode::Human => &HUMAN_FACTORS,
@@ -369,37 +425,46 @@ impl Arm {
                 derivative,
             };
             // Tries the factors in turn; keeps the best, stops at the first
-            // that decays fast enough.
+            // that is acceptable.
             let mut search = |candidates: &mut dyn Iterator<Item = (GainFactors, GainFactors)>,
-                              best: &mut FeedbackScale| {
+                              best: &mut FeedbackScale|
+             -> Result<(), SetupError> {
                 for (elbow, forearm) in candidates {
-                    if best.growth_rate < -required {
-                        return;
+                    if rank(best.growth_rate, best.fore_aft_growth_rates[0]) < 0.0 {
+                        return Ok(());
                     }
                     // The best so far is analysed already (the given gains
                     // at first, a pass's result in the later passes).
                     if (elbow, forearm) == (best.elbow, best.forearm) {
                         continue;
                     }
-                    arm.feedback_scale = FeedbackScale {
+                    let candidate = FeedbackScale {
                         elbow,
                         forearm,
                         ..*best
                     };
+                    arm.feedback_scale = candidate;
                     arm.settle();
                     let growth = analyse(&arm).growth_rate;
-                    // A failed analysis (not finite) never picks a candidate.
-                    if growth.is_finite()
-                        && (growth < best.growth_rate || best.growth_rate.is_nan())
+                    // The braking hold matters only where the start decays
+                    // fast enough.
+                    let braking = if growth < -required {
+                        braking_growth(candidate)?
+                    } else {
+                        f64::NAN
+                    };
+                    if rank(growth, braking) < rank(best.growth_rate, best.fore_aft_growth_rates[0])
                     {
                         *best = FeedbackScale {
                             elbow,
                             forearm,
                             growth_rate: growth,
-                            given_growth_rate: given,
+                            fore_aft_growth_rates: [braking, f64::NAN],
+                            ..*best
                         };
                     }
                 }
+                Ok(())
             };
             // The same factors on both joints first; then, from the best of
             // those, each joint's alone (a loop may be limited by one joint:
@@ -408,16 +473,47 @@ impl Arm {
             search(
                 &mut factors.iter().map(|f| (factor(f), factor(f))),
                 &mut best,
-            );
+            )?;
             let forearm = best.forearm;
-            search(&mut factors.iter().map(|f| (factor(f), forearm)), &mut best);
+            search(&mut factors.iter().map(|f| (factor(f), forearm)), &mut best)?;
             let elbow = best.elbow;
-            search(&mut factors.iter().map(|f| (elbow, factor(f))), &mut best);
+            search(&mut factors.iter().map(|f| (elbow, factor(f))), &mut best)?;
         }
         let mut arm = Arm::with_feedback_scale(parameters, inputs, start_time, best)?;
+        // Both loads with the chosen gains (the braking one is known
+        // already where the search analysed it).
+        for (rate, load) in best.fore_aft_growth_rates.iter_mut().zip(FORE_AFT_LOADS) {
+            if rate.is_nan() {
+                *rate = arm.growth_under_fore_aft_load(load)?;
+            }
+        }
+        arm.feedback_scale = best;
         arm.step_stiffness = arm.survey_step_stiffness()?;
         gain_memo::remember(memo_key, (best, arm.step_stiffness));
         Ok(arm)
+    }
+
+    /// The growth rate (1/s) of the linearised loop holding the start
+    /// posture with this arm's feedback gains, under the start inputs with
+    /// `shoulder_acceleration_x` (m/s²) added: a sustained fore-aft vehicle
+    /// load (braking: negative), whose hold the start analysis does not see.
+    pub fn growth_under_fore_aft_load(
+        &self,
+        shoulder_acceleration_x: f64,
+    ) -> Result<f64, SetupError> {
+        let mut inputs = Inputs {
+            elbow_target: self.parameters.elbow_angle_start,
+            forearm_target: self.parameters.forearm_angle_start,
+            ..self.inputs
+        };
+        inputs.shoulder_acceleration[0] += shoulder_acceleration_x;
+        let loaded = Arm::with_feedback_scale(
+            self.parameters.clone(),
+            inputs,
+            self.start_time,
+            self.feedback_scale,
+        )?;
+        Ok(analyse(&loaded).growth_rate)
     }
 
     /// The sub-steps this configuration needs ([`step_stiffness::survey`]),

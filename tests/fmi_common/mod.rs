@@ -158,8 +158,9 @@ impl Fmu {
 
     /// Set up (start 0, no stop time) and initialized, for configurations
     /// beyond the tuned ones (extreme parameters): fmi2ExitInitializationMode
-    /// may warn that the closed loop at the start posture is unstable or that
-    /// the hold has no reserve, and must not fail or warn for anything else.
+    /// may warn that the closed loop at the start posture is unstable (or
+    /// would be under a fore-aft vehicle load) or that the hold has no
+    /// reserve, and must not fail or warn for anything else.
     /// Returns its status.
     pub fn initialize_allowing_instability(&self) -> fmi2Status {
         let status = unsafe {
@@ -182,6 +183,9 @@ impl Fmu {
                 ) || self.log.has(
                     fmi2Status::fmi2Warning,
                     &["fmi2ExitInitializationMode", "decays only"]
+                ) || self.log.has(
+                    fmi2Status::fmi2Warning,
+                    &["fmi2ExitInitializationMode", "fore-aft vehicle load"]
                 ),
                 "a warning other than the stability analysis': {:?}",
                 self.log.entries()
@@ -196,6 +200,11 @@ impl Fmu {
 
     pub fn set_real(&self, name: &str, value: f64) -> fmi2Status {
         unsafe { fmi2SetReal(self.c, &vr(name), 1, &value) }
+    }
+
+    pub fn set_boolean(&self, name: &str, value: bool) -> fmi2Status {
+        let value = if value { fmi2True } else { fmi2False };
+        unsafe { fmi2SetBoolean(self.c, &vr(name), 1, &value) }
     }
 
     pub fn get_real(&self, name: &str) -> f64 {
