@@ -13,7 +13,7 @@ import numpy as np
 from dask.distributed import as_completed
 from tqdm import tqdm
 
-from . import config, design, summary
+from . import config, design, runner, summary
 from .cluster import connect
 from .results import ResultStore
 
@@ -51,17 +51,19 @@ def _chunks(items, size):
 
 
 def run_study(study, output, scheduler=None, workers=2, chunk_size=None, progress=True,
-              client=None):
+              client=None, timeout=None):
     """Runs the study's unfinished runs (on `client` if given, else on the
     scheduler at `scheduler` or a local cluster of `workers`); returns (runs
-    DataFrame, summary of this invocation: runs done, failures, wall time)."""
+    DataFrame, summary of this invocation: runs done, failures, wall time).
+    `timeout` (s) bounds the wait for the tasks (TimeoutError beyond)."""
     points = design.runs(study)
-    store = ResultStore(output, study, points)
+    pulses = _pulses(study, points)
+    store = ResultStore(output, study, points, pulses)
     done = store.finished()
     todo = [(k, p, design.settings(study, p)) for k, p in enumerate(points) if k not in done]
     spec = {"stop_time": study.stop_time, "step": study.step, "metrics": study.metrics,
             "history": study.history, "history_interval": study.history_interval,
-            "pulses": _pulses(study, points)}
+            "pulses": pulses}
     if not study.fmu.exists():
         raise config.StudyError(f"{study.fmu}: no FMU (build it with bash scripts/package.sh)")
     fmu_bytes = study.fmu.read_bytes()
@@ -73,12 +75,16 @@ def run_study(study, output, scheduler=None, workers=2, chunk_size=None, progres
             slots = max(1, sum(client.nthreads().values()))
             size = chunk_size or max(1, min(25, -(-len(todo) // (4 * slots))))
             shared = client.scatter(fmu_bytes, broadcast=True)
-            futures = [client.submit(_task, shared, spec, chunk, pure=False)
-                       for chunk in _chunks(todo, size)]
+            chunks = _chunks(todo, size)
+            futures = {client.submit(runner.task, shared, spec, chunk, pure=False): chunk
+                       for chunk in chunks}
             bar = tqdm(total=len(todo), unit="run", disable=not progress,
                        desc=f"{study.name} ({len(done)} done before)" if done else study.name)
-            for future in as_completed(futures):
-                results = future.result()
+            for future in as_completed(futures, timeout=timeout):
+                try:
+                    results = future.result()
+                except Exception as error:  # noqa: BLE001 - a lost worker, say
+                    results = runner.failed(futures[future], f"the task failed: {error!r}")
                 store.write(results)
                 failures += sum(r["status"] != "ok" for r in results)
                 bar.update(len(results))
@@ -87,12 +93,6 @@ def run_study(study, output, scheduler=None, workers=2, chunk_size=None, progres
     runs = store.consolidate()
     return runs, {"ran": len(todo), "skipped": len(done), "failed": failures,
                   "wall_s": time.perf_counter() - started}
-
-
-def _task(fmu_bytes, spec, chunk):
-    # Imported on the worker (the uploaded package).
-    from study.runner import run_chunk
-    return run_chunk(fmu_bytes, spec, chunk)
 
 
 def main(argv=None):

@@ -1,8 +1,9 @@
 """The Dask cluster a study runs on: a local cluster of worker processes by
 default, or the running scheduler at an address (a company cluster, or HPC
 through dask-jobqueue). The workers get this package and the validation
-runner it uses as an uploaded archive, so they need only fmpy, numpy,
-scipy and pandas installed, not a copy of the repository."""
+runner it uses as an uploaded archive, so they need only fmpy, numpy and
+distributed installed, not a copy of the repository. A long-lived worker
+keeps the code it imported first."""
 
 import contextlib
 import tempfile

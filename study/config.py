@@ -7,6 +7,7 @@ file and seed alone."""
 import hashlib
 import json
 import tomllib
+import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -64,11 +65,20 @@ class Study:
     fmu: Path = None
     raw: dict = None             # the file's content, for the signature
 
-    def signature(self):
+    def signature(self, pulses=None):
         """A digest of everything that decides the runs and their results:
-        a rerun may resume only a study with the same one."""
-        text = json.dumps(self.raw, sort_keys=True, default=str)
-        return hashlib.sha256(text.encode()).hexdigest()[:16]
+        the study file, the FMU's content (its model description and
+        binaries, not the archive's timestamps) and the pulse tables; a
+        rerun may resume only a study with the same one."""
+        digest = hashlib.sha256(json.dumps(self.raw, sort_keys=True, default=str).encode())
+        if self.fmu is not None and Path(self.fmu).exists():
+            with zipfile.ZipFile(self.fmu) as z:
+                for name in sorted(z.namelist()):
+                    if name == "modelDescription.xml" or name.startswith("binaries/"):
+                        digest.update(name.encode())
+                        digest.update(z.read(name))
+        digest.update(json.dumps(pulses or {}, sort_keys=True).encode())
+        return digest.hexdigest()[:16]
 
 
 def _factor(entry, where):

@@ -25,7 +25,9 @@ def _from_unit(factor, u):
     # truncated distribution, so a stratified u stays stratified).
     low = norm.cdf(d.get("min", -np.inf), d["mean"], d["sd"])
     high = norm.cdf(d.get("max", np.inf), d["mean"], d["sd"])
-    return float(norm.ppf(low + u * (high - low), d["mean"], d["sd"]))
+    # u = 0 (possible from a random generator) would give −∞ untruncated.
+    p = min(max(low + u * (high - low), 1e-12), 1.0 - 1e-12)
+    return float(norm.ppf(p, d["mean"], d["sd"]))
 
 
 def _plain(value):

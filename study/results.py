@@ -16,7 +16,7 @@ MANIFEST = "study.json"
 
 
 class ResultStore:
-    def __init__(self, directory, study, design):
+    def __init__(self, directory, study, design, pulses=None):
         self.directory = Path(directory)
         self.parts = self.directory / "parts"
         self.histories = self.directory / "history_parts"
@@ -26,14 +26,15 @@ class ResultStore:
         self.parts.mkdir(exist_ok=True)
         self.histories.mkdir(exist_ok=True)
         manifest = self.directory / MANIFEST
-        signature = study.signature()
+        signature = study.signature(pulses)
         if manifest.exists():
             known = json.loads(manifest.read_text())
             if known.get("signature") != signature:
                 raise StudyError(
-                    f"{self.directory} holds results of another version of the study "
-                    f"(signature {known.get('signature')}, now {signature}): use a new "
-                    "--output directory, or delete this one to start over")
+                    f"{self.directory} holds results of another version of the study, "
+                    f"its FMU or its pulses (signature {known.get('signature')}, now "
+                    f"{signature}): use a new --output directory, or delete this one to "
+                    "start over")
         else:
             manifest.write_text(json.dumps({"name": study.name, "signature": signature,
                                             "runs": len(design), "seed": study.seed},
@@ -53,7 +54,7 @@ class ResultStore:
         for r in results:
             row = {"run_id": r["run_id"], "status": r["status"], "error": r["error"],
                    "wall_s": r["wall_s"], "compute_s": r["compute_s"],
-                   "instances": r["instances"]}
+                   "instances": r["instances"], "worker": r.get("worker", "")}
             row.update({f"design.{k}": v for k, v in r["design"].items()})
             row.update({f"metric.{k}": v for k, v in r["metrics"].items()})
             rows.append(row)
@@ -62,10 +63,11 @@ class ResultStore:
                 frame.insert(0, "run_id", r["run_id"])
                 histories.append(frame)
         first = min(r["run_id"] for r in results)
-        self._write(self.parts / f"part-{first:07d}.parquet", pd.DataFrame(rows))
+        # Histories first: the runs' part is what marks them finished.
         if histories:
             self._write(self.histories / f"part-{first:07d}.parquet",
                         pd.concat(histories, ignore_index=True))
+        self._write(self.parts / f"part-{first:07d}.parquet", pd.DataFrame(rows))
 
     @staticmethod
     def _write(path, frame):
@@ -85,8 +87,14 @@ class ResultStore:
                        self.directory / "runs.parquet")
         history_parts = sorted(self.histories.glob("*.parquet"))
         if history_parts:
+            # Only the recorded runs' histories, once each (a part left by
+            # an interrupted task, or by another chunking, may repeat runs).
             histories = pd.concat([pd.read_parquet(p) for p in history_parts],
-                                  ignore_index=True).sort_values(["run_id", "time"])
+                                  ignore_index=True)
+            ok = set(runs.loc[runs["status"] == "ok", "run_id"])
+            histories = (histories[histories["run_id"].isin(ok)]
+                         .drop_duplicates(["run_id", "time"], keep="last")
+                         .sort_values(["run_id", "time"]))
             pq.write_table(pa.Table.from_pandas(histories, preserve_index=False),
                            self.directory / "histories.parquet")
         return runs

@@ -5,7 +5,9 @@ runs on any Dask worker that has fmpy and numpy."""
 
 import hashlib
 import os
+import socket
 import tempfile
+import threading
 import time
 import zipfile
 
@@ -50,10 +52,13 @@ class Simulator:
     def _instance(self):
         if self.slave is None:
             self.instances += 1
-            self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self.directory,
-                                   modelIdentifier=self.md.coSimulation.modelIdentifier,
-                                   instanceName=f"study{self.instances}")
-            self.slave.instantiate(callbacks=self.callbacks)
+            slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self.directory,
+                              modelIdentifier=self.md.coSimulation.modelIdentifier,
+                              instanceName=f"study{self.instances}")
+            slave.instantiate(callbacks=self.callbacks)
+            # Kept only once it exists: a failed instantiation is tried
+            # again for the next run.
+            self.slave = slave
         return self.slave
 
     def _discard(self):
@@ -66,13 +71,7 @@ class Simulator:
     def _set(self, slave, name, value):
         if name not in self.variables:
             raise ValueError(f"the FMU has no variable {name!r}")
-        v = self.variables[name]
-        if v.type == "Real":
-            slave.setReal([v.valueReference], [float(value)])
-        elif v.type == "Boolean":
-            slave.setBoolean([v.valueReference], [bool(value)])
-        else:
-            slave.setInteger([v.valueReference], [int(value)])
+        set_value(slave, self.variables[name], value)
 
     def run(self, spec, settings, pulses):
         """One run: returns (metrics dict, history dict or None, the time
@@ -80,7 +79,10 @@ class Simulator:
         failure (the FMU's last error message in it)."""
         parameters, inputs, pulse = settings
         slave = self._instance()
-        first_message = len(self.messages)
+        # Only this run's messages are kept (the list would grow over a
+        # worker's life otherwise).
+        del self.messages[:]
+        first_message = 0
         clock = time.perf_counter
         try:
             slave.setupExperiment(startTime=0.0, stopTime=spec["stop_time"])
@@ -131,7 +133,8 @@ class Simulator:
             self._discard()
             detail = f" ({errors[-1]})" if errors else ""
             raise RuntimeError(f"{error}{detail}") from error
-        target = float(inputs.get("elbow.target", self._start("elbow.target")))
+        settings_given = {**parameters, **inputs}
+        target = float(settings_given.get("elbow.target", self._start("elbow.target")))
         recorded = bool(spec["history"])
         metrics = compute_metrics(spec["metrics"], times, angles,
                                   target, float(pulse["onset"]) if pulse else 0.0)
@@ -141,18 +144,57 @@ class Simulator:
         return float(self.variables[name].start)
 
 
-#: The Simulator of this worker process, reused by every task it runs.
-_SIMULATORS = {}
+#: The Simulators of this worker process's threads (a worker may run tasks
+#: on several threads at once; an FMU instance serves one at a time).
+_SIMULATORS = threading.local()
+
+
+def _simulator(fmu_bytes):
+    key = hashlib.sha256(fmu_bytes).hexdigest()
+    simulators = getattr(_SIMULATORS, "by_fmu", None)
+    if simulators is None:
+        simulators = _SIMULATORS.by_fmu = {}
+    if key not in simulators:
+        simulators[key] = Simulator(fmu_bytes)
+    return simulators[key]
+
+
+def set_value(slave, variable, value):
+    """Sets one variable by its type (Real, Boolean, Integer/Enumeration)."""
+    vr = [variable.valueReference]
+    if variable.type == "Real":
+        slave.setReal(vr, [float(value)])
+    elif variable.type == "Boolean":
+        if isinstance(value, str):
+            value = value.strip().lower() in ("true", "1")
+        slave.setBoolean(vr, [bool(value)])
+    else:
+        slave.setInteger(vr, [int(value)])
+
+
+def failed(chunk, error):
+    """Results recording every run of `chunk` as failed with `error`."""
+    return [{"run_id": run_id, "design": point, "status": "failed", "error": error,
+             "metrics": {}, "history": None, "compute_s": float("nan"),
+             "wall_s": float("nan"), "instances": 0, "worker": ""}
+            for run_id, point, _ in chunk]
+
+
+def task(fmu_bytes, spec, chunk):
+    """The Dask task: [`run_chunk`], or every run failed with the reason
+    where the worker cannot simulate at all (the FMU will not load)."""
+    try:
+        return run_chunk(fmu_bytes, spec, chunk)
+    except Exception as error:  # noqa: BLE001 - recorded, the study goes on
+        return failed(chunk, f"the worker could not run the FMU: {error}")
 
 
 def run_chunk(fmu_bytes, spec, chunk):
     """Runs `chunk`, a list of (run id, design point, settings); returns a
     list of result dicts (status "ok" or "failed" with its error). The
-    process's simulator, and so its FMU instance, serves every task."""
-    key = hashlib.sha256(fmu_bytes).hexdigest()
-    if key not in _SIMULATORS:
-        _SIMULATORS[key] = Simulator(fmu_bytes)
-    simulator = _SIMULATORS[key]
+    thread's simulator, and so its FMU instance, serves every task it runs."""
+    simulator = _simulator(fmu_bytes)
+    worker = f"{socket.gethostname()}:{os.getpid()}:{threading.get_ident()}"
     results = []
     for run_id, point, settings in chunk:
         started = time.perf_counter()
@@ -166,5 +208,6 @@ def run_chunk(fmu_bytes, spec, chunk):
                           compute_s=float("nan"))
         result["wall_s"] = time.perf_counter() - started
         result["instances"] = simulator.instances
+        result["worker"] = worker
         results.append(result)
     return results

@@ -14,7 +14,7 @@ use crate::model::{Arm, Inputs, Parameters};
 
 const MAGIC: &[u8; 8] = b"ACTVARM\0";
 /// Version of the serialized format; raise it when [`FmuState`] changes.
-pub const FORMAT_VERSION: u32 = 5;
+pub const FORMAT_VERSION: u32 = 6;
 const CRC_LEN: usize = 4;
 
 /// Everything an instance needs to continue exactly.

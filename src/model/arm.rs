@@ -383,10 +383,13 @@ impl Arm {
             if !check_braking {
                 return Ok(f64::NAN);
             }
-            let mut loaded = holding_inputs;
-            loaded.shoulder_acceleration[0] += FORE_AFT_LOADS[0];
-            let loaded = Arm::with_feedback_scale(parameters.clone(), loaded, start_time, scale)?;
-            Ok(analyse(&loaded).growth_rate)
+            Ok(Arm::growth_under_load(
+                &parameters,
+                holding_inputs,
+                FORE_AFT_LOADS[0],
+                start_time,
+                scale,
+            ))
         };
         // The rank of a choice from its start growth and its braking hold's
         // growth (1/s): negative = acceptable (the start decays at the
@@ -501,19 +504,36 @@ impl Arm {
         &self,
         shoulder_acceleration_x: f64,
     ) -> Result<f64, SetupError> {
-        let mut inputs = Inputs {
-            elbow_target: self.parameters.elbow_angle_start,
-            forearm_target: self.parameters.forearm_angle_start,
-            ..self.inputs
-        };
-        inputs.shoulder_acceleration[0] += shoulder_acceleration_x;
-        let loaded = Arm::with_feedback_scale(
-            self.parameters.clone(),
-            inputs,
+        Ok(Arm::growth_under_load(
+            &self.parameters,
+            Inputs {
+                elbow_target: self.parameters.elbow_angle_start,
+                forearm_target: self.parameters.forearm_angle_start,
+                ..self.inputs
+            },
+            shoulder_acceleration_x,
             self.start_time,
             self.feedback_scale,
-        )?;
-        Ok(analyse(&loaded).growth_rate)
+        ))
+    }
+
+    /// The growth rate (1/s) holding `holding_inputs` with
+    /// `shoulder_acceleration_x` added, with the feedback `scale`; NaN where
+    /// that loaded set-up is invalid (the load beyond the accepted
+    /// acceleration) or fails to settle: an analysis that failed.
+    fn growth_under_load(
+        parameters: &Parameters,
+        holding_inputs: Inputs,
+        shoulder_acceleration_x: f64,
+        start_time: f64,
+        scale: FeedbackScale,
+    ) -> f64 {
+        let mut inputs = holding_inputs;
+        inputs.shoulder_acceleration[0] += shoulder_acceleration_x;
+        match Arm::with_feedback_scale(parameters.clone(), inputs, start_time, scale) {
+            Ok(loaded) => analyse(&loaded).growth_rate,
+            Err(_) => f64::NAN,
+        }
     }
 
     /// The sub-steps this configuration needs ([`step_stiffness::survey`]),

@@ -55,10 +55,14 @@ range = [0.8, 1.2]
 """
 
 
-def write_study(directory, bad_delay=5.0):
+#: No task may take longer (s): a lost worker fails the test, not hangs it.
+TIMEOUT = 180
+
+
+def write_study(directory, fmu, bad_delay=5.0):
     path = Path(directory) / "small.toml"
     path.write_text(SMALL.format(bad_delay=bad_delay))
-    return config.load(path)
+    return config.load(path, fmu=fmu)
 
 
 def test_the_example_design_is_the_grid_crossed_with_a_latin_hypercube():
@@ -101,10 +105,10 @@ distribution = { kind = "normal", mean = 1.0, sd = 0.2, min = 0.8, max = 1.3 }
     assert abs(np.median(values) - 1.0) < 0.06
 
 
-def test_a_study_runs_on_a_local_cluster_and_resumes(tmp_path):
-    study = write_study(tmp_path)
+def test_a_study_runs_on_a_local_cluster_and_resumes(tmp_path, fmu_path):
+    study = write_study(tmp_path, fmu_path)
     output = tmp_path / "out"
-    runs, info = run_study(study, output, workers=2, progress=False)
+    runs, info = run_study(study, output, workers=2, progress=False, timeout=TIMEOUT)
     assert info == {**info, "ran": 12, "skipped": 0}
     assert list(runs["run_id"]) == list(range(12))
     # The runs with the out-of-range delay fail with the FMU's message, the
@@ -118,28 +122,32 @@ def test_a_study_runs_on_a_local_cluster_and_resumes(tmp_path):
     braced = good[good["design.occupant"] == "braced"]["metric.peak_elbow_deviation"]
     relaxed = good[good["design.occupant"] == "relaxed"]["metric.peak_elbow_deviation"]
     assert braced.max() < relaxed.min()
-    # One FMU instance per worker process served every run (reset between
-    # runs), a new one only after a failed run left it unusable.
-    assert good["instances"].max() <= 1 + bad.sum()
+    # One FMU instance per worker served its runs (reset between runs), a
+    # new one only after a failed run left it unusable.
+    assert runs["worker"].nunique() >= 1
+    for worker, group in runs.groupby("worker"):
+        failures = (group["status"] != "ok").sum()
+        assert group["instances"].min() == 1, worker
+        assert group["instances"].max() <= 1 + failures, (worker, group["instances"].tolist())
     histories = pd.read_parquet(output / "histories.parquet")
     assert set(histories["run_id"]) == set(good["run_id"])
     assert len(histories) == len(good) * 51
     # A rerun skips every finished run (failed ones too) and changes nothing.
-    again, info = run_study(study, output, workers=2, progress=False)
+    again, info = run_study(study, output, workers=2, progress=False, timeout=TIMEOUT)
     assert info["ran"] == 0 and info["skipped"] == 12
     pd.testing.assert_frame_equal(again, runs)
     # Losing a part: only its runs run again, with the same results.
     part = sorted((output / "parts").glob("*.parquet"))[1]
     lost = set(pd.read_parquet(part)["run_id"])
     part.unlink()
-    resumed, info = run_study(study, output, workers=2, progress=False)
+    resumed, info = run_study(study, output, workers=2, progress=False, timeout=TIMEOUT)
     assert info["ran"] == len(lost)
     metrics = [c for c in runs.columns if c.startswith("metric.") or c.startswith("design.")]
     pd.testing.assert_frame_equal(resumed[metrics], runs[metrics])
     # Another version of the study may not resume these results.
-    changed = write_study(tmp_path, bad_delay=6.0)
+    changed = write_study(tmp_path, fmu_path, bad_delay=6.0)
     with pytest.raises(config.StudyError, match="another version"):
-        run_study(changed, output, workers=2, progress=False)
+        run_study(changed, output, workers=2, progress=False, timeout=TIMEOUT)
     # The summary: a row per group, the corridors and the sensitivity.
     text = summary.write(study, output, runs)
     assert "occupant braced" in text and "occupant relaxed" in text
@@ -152,10 +160,11 @@ def free_port():
         return s.getsockname()[1]
 
 
-def test_a_study_runs_on_a_scheduler_and_worker_of_their_own(tmp_path):
+def test_a_study_runs_on_a_scheduler_and_worker_of_their_own(tmp_path, fmu_path):
     # A scheduler and a worker as separate processes, as on a company
     # cluster: the worker starts in an empty folder (the study's code and the
-    # FMU reach it through the scheduler, not the file system).
+    # FMU reach it through the scheduler, not the file system), with two
+    # threads (each runs its tasks in an FMU instance of its own).
     port = free_port()
     address = f"tcp://127.0.0.1:{port}"
     workdir = tmp_path / "worker"
@@ -166,7 +175,7 @@ def test_a_study_runs_on_a_scheduler_and_worker_of_their_own(tmp_path):
     worker = None
     try:
         worker = subprocess.Popen(
-            [str(PYTHON_BIN / "dask"), "worker", address, "--nworkers", "1", "--nthreads", "1",
+            [str(PYTHON_BIN / "dask"), "worker", address, "--nworkers", "1", "--nthreads", "2",
              "--no-dashboard", "--local-directory", str(workdir)],
             cwd=workdir, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         from dask.distributed import Client
@@ -180,14 +189,18 @@ def test_a_study_runs_on_a_scheduler_and_worker_of_their_own(tmp_path):
                 pass
             assert time.monotonic() < deadline, "scheduler and worker did not come up"
             time.sleep(0.5)
-        path = write_study(tmp_path, bad_delay=0.04).path
+        path = write_study(tmp_path, fmu_path, bad_delay=0.04).path
         output = tmp_path / "remote"
         assert main([str(path), "--scheduler", address, "--output", str(output),
-                     "--no-plots"]) == 0
+                     "--fmu", str(fmu_path), "--no-plots", "--chunk-size", "2"]) == 0
         runs = pd.read_parquet(output / "runs.parquet")
         assert len(runs) == 12 and (runs["status"] == "ok").all()
+        # Both threads ran tasks, each in its own instance.
+        assert runs["worker"].nunique() == 2
+        assert (runs["instances"] == 1).all()
         # The same results as on a local cluster.
-        local, _ = run_study(config.load(path), tmp_path / "local", workers=2, progress=False)
+        local, _ = run_study(config.load(path, fmu=fmu_path), tmp_path / "local", workers=2,
+                             progress=False, timeout=TIMEOUT)
         metrics = [c for c in runs.columns if c.startswith("metric.")]
         pd.testing.assert_frame_equal(runs[metrics], local[metrics])
     finally:
