@@ -44,6 +44,12 @@ class Simulator:
     def __init__(self, fmu_bytes):
         self.directory, self.md = _extracted(fmu_bytes)
         self.variables = {v.name: v for v in self.md.modelVariables}
+        # Enumeration variables' item names -> values, so a study may name
+        # an item ("female_5th") where fmpy's start values take only values.
+        types = {t.name: {i.name: int(i.value) for i in t.items}
+                 for t in self.md.typeDefinitions}
+        self.items = {v.name: types[v.declaredType.name] for v in self.md.modelVariables
+                      if v.type == "Enumeration" and v.declaredType is not None}
         self.messages = []
         self.callbacks = capturing_callbacks(self.messages)
         self.slave = None
@@ -71,6 +77,11 @@ class Simulator:
     def _set(self, slave, name, value):
         if name not in self.variables:
             raise ValueError(f"the FMU has no variable {name!r}")
+        if isinstance(value, str) and name in self.items:
+            if value not in self.items[name]:
+                raise ValueError(f"{name} has no item {value!r}; items: "
+                                 f"{sorted(self.items[name])}")
+            value = self.items[name][value]
         set_value(slave, self.variables[name], value)
 
     def run(self, spec, settings, pulses):

@@ -43,7 +43,7 @@ pulse = {{ file = "data/pulses/emergency_braking.csv", input = "shoulder.acceler
 
 [[factors]]
 name = "occupant"
-levels = {{ relaxed = {{ cocontraction = 0.0 }}, braced = {{ cocontraction = 0.3 }} }}
+levels = {{ relaxed = {{ cocontraction = 0.0, "body.preset" = "male_50th" }}, braced = {{ cocontraction = 0.3, "body.preset" = 3 }} }}
 
 [[factors]]
 name = "neural_delay"
@@ -212,3 +212,21 @@ def test_a_study_runs_on_a_scheduler_and_worker_of_their_own(tmp_path, fmu_path)
                 except subprocess.TimeoutExpired:
                     process.kill()
         shutil.rmtree(workdir, ignore_errors=True)
+
+
+def test_enumerations_are_set_by_item_name_or_value(fmu_path):
+    # run_chunk in this process: the item name gives the value's run, bit
+    # for bit; an unknown name fails that run with the items listed.
+    from study.runner import run_chunk
+    spec = {"stop_time": 0.2, "step": 0.002, "metrics": ["final_elbow_deviation"],
+            "history": [], "history_interval": 0.01, "pulses": {}}
+    settings = lambda preset: ({"body.preset": preset, "elbow.angle_start": 1.0},  # noqa: E731
+                               {"elbow.target": 1.2}, None)
+    chunk = [(0, {}, settings("female_5th")), (1, {}, settings(2)),
+             (2, {}, settings("no_such_body")), (3, {}, settings(3))]
+    results = run_chunk(Path(fmu_path).read_bytes(), spec, chunk)
+    assert [r["status"] for r in results] == ["ok", "ok", "failed", "ok"]
+    assert results[0]["metrics"] == results[1]["metrics"]
+    assert results[1]["metrics"] != results[3]["metrics"]
+    assert "has no item 'no_such_body'" in results[2]["error"]
+    assert "male_95th" in results[2]["error"]
