@@ -10,8 +10,9 @@
 # and out of sample (validation) separately. Also the relaxed forearm against
 # MoBL's passive equilibrium (examples/relaxed_forearm.rs) and the accuracy
 # of the solver step in every scenario and mode against a 100x finer step
-# (validation/convergence.py); report.md includes both, and every scenario in
-# human mode for each body.preset (issue 12).
+# (validation/convergence.py); report.md includes both, every scenario in
+# human mode for each body.preset (issue 12), and the example population
+# study's summary and corridors (issue 13).
 #
 # Nothing here needs results/tuning.json any more (it is shown when present).
 # --tune first re-runs tools/tune_pid.py on the paper's literal PID (mode
@@ -39,3 +40,15 @@ cargo run --release --quiet --example relaxed_forearm | tee results/report/relax
 echo "== accuracy of the step in every scenario and mode (issue 11 point 5; a few minutes)"
 .venv/bin/python -m validation.convergence
 .venv/bin/python -m validation.report --body-presets "${args[@]+"${args[@]}"}"
+# The example population study (issue 13): its summary and corridors go into
+# report.md too (its own files in results/report/study/).
+echo "== example population study: examples/braking_population/study.toml (issue 13)"
+rm -rf results/report/study
+.venv/bin/python -m study examples/braking_population/study.toml --output results/report/study
+{
+    printf '\n## Example population study (issue 13)\n\n'
+    printf 'Run by `bash scripts/study.sh examples/braking_population/study.toml`; '
+    printf 'nothing was tuned on it (out of sample for every condition).\n\n'
+    sed -e '1d' -e 's#](\([a-z_]*\.png\))#](study/\1)#' -e 's/^## /### /' \
+        results/report/study/summary.md
+} >>results/report/report.md

@@ -15,7 +15,7 @@ import numpy as np
 from fmpy import read_model_description
 from fmpy.fmi2 import FMU2Slave, fmi2Real, fmi2True, fmi2ValueReference
 
-from validation.runner import capturing_callbacks
+from validation.runner import capturing_callbacks, set_value
 
 from .metrics import compute_metrics
 
@@ -168,19 +168,6 @@ def _simulator(fmu_bytes):
     if key not in simulators:
         simulators[key] = Simulator(fmu_bytes)
     return simulators[key]
-
-
-def set_value(slave, variable, value):
-    """Sets one variable by its type (Real, Boolean, Integer/Enumeration)."""
-    vr = [variable.valueReference]
-    if variable.type == "Real":
-        slave.setReal(vr, [float(value)])
-    elif variable.type == "Boolean":
-        if isinstance(value, str):
-            value = value.strip().lower() in ("true", "1")
-        slave.setBoolean(vr, [bool(value)])
-    else:
-        slave.setInteger(vr, [int(value)])
 
 
 def failed(chunk, error):

@@ -286,6 +286,20 @@ class Inputs:
 STATUS = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"]
 
 
+def set_value(slave, variable, value):
+    """Sets one variable of an FMU2Slave by its type (Real, Boolean,
+    Integer/Enumeration); a Boolean may be given as "true"/"false"."""
+    vr = [variable.valueReference]
+    if variable.type == "Real":
+        slave.setReal(vr, [float(value)])
+    elif variable.type == "Boolean":
+        if isinstance(value, str):
+            value = value.strip().lower() in ("true", "1")
+        slave.setBoolean(vr, [bool(value)])
+    else:
+        slave.setInteger(vr, [int(value)])
+
+
 def capturing_callbacks(messages):
     """fmi2 callbacks whose logger appends (instance, status, category,
     message) to `messages` instead of printing (variadic arguments formatted
@@ -353,13 +367,7 @@ class Fmu:
 
     def _set(self, slave, values):
         for name, value in values.items():
-            v = self.variables[name]
-            if v.type == "Real":
-                slave.setReal([v.valueReference], [float(value)])
-            elif v.type == "Boolean":
-                slave.setBoolean([v.valueReference], [bool(value)])
-            else:
-                slave.setInteger([v.valueReference], [int(value)])
+            set_value(slave, self.variables[name], value)
 
     def simulate(self, scenario, parameters=None, inputs=None):
         """One run of the scenario with extra parameters and initial inputs

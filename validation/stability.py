@@ -100,13 +100,7 @@ def _init_worker(fmu_path, spec, modes_config):
 
 def _set(slave, variables, values):
     for name, value in values.items():
-        v = variables[name]
-        if v.type == "Real":
-            slave.setReal([v.valueReference], [float(value)])
-        elif v.type == "Boolean":
-            slave.setBoolean([v.valueReference], [bool(value)])
-        else:
-            slave.setInteger([v.valueReference], [int(value)])
+        runner.set_value(slave, variables[name], value)
 
 
 class _ModeLookup:
