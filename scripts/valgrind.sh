@@ -48,10 +48,12 @@ echo "== valgrind: fmpy robustness tests"
 selection=(-k "corrupt or null_callbacks or unknown or absurd or bad_steps or recovers or every_call_in_every_state and doStep")
 ((full)) && selection=()
 export ACTIVEARM_FMU=$PWD/target/fmu/ActiveArm.fmu
-# Every instance starts at elbow 90°, where the given gains suffice: one loop
-# analysis per initialization instead of a gain search (fmpy unloads the
-# library with each instance, so the process-wide memo of the choice does not
-# help; see tests/python/test_robustness.py).
+# Every instance starts at elbow 90°, where the given gains suffice, with
+# controller.check_vehicle_loads off: one loop analysis per initialization
+# instead of a gain search and the two vehicle-load analyses (fmpy unloads
+# the library with each instance, so the process-wide memo of the choice does
+# not help; see tests/python/test_robustness.py). The C harness initializes
+# with the defaults, vehicle loads included.
 export ACTIVEARM_VALGRIND_ELBOW_START=1.5707963267948966
 PYTHONMALLOC=malloc valgrind --xml=yes --xml-file="$work/python.xml" --leak-check=no \
     --num-callers=40 .venv/bin/python -m pytest tests/python/test_robustness.py -q \

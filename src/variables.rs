@@ -659,6 +659,12 @@ fn build() -> Vec<Variable> {
         |p, v| p.controller_adapt_gains = v,
     );
     t.boolean(
+        "controller.check_vehicle_loads",
+        "At initialization, also analyse the hold of the start posture under a sustained 1 g braking and a 1 g push (shoulder.acceleration.x -/+9.81 m/s2 added to the start inputs): warn where it grows and, with controller.adapt_gains, require the braking hold to decay too; false: the start posture only (two analyses fewer)",
+        |p| p.controller_check_vehicle_loads,
+        |p, v| p.controller_check_vehicle_loads = v,
+    );
+    t.boolean(
         "pid.derivative_filter",
         "Filter the PID derivative term with pid.derivative_filter_time (false: the paper's plain derivative)",
         |p| p.pid_derivative_filter,

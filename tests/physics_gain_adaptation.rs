@@ -9,6 +9,7 @@
 mod fmi_common;
 
 use activearm::fmi::fmi2Status;
+use activearm::model::arm::GainFactors;
 use activearm::model::controller::{Allocation, DesiredMotion};
 use activearm::model::{Arm, Inputs, Parameters};
 use fmi_common::Fmu;
@@ -239,6 +240,23 @@ fn the_gains_hold_the_posture_under_braking_too() {
     let before = given.feedback_scale();
     assert!(before.growth_rate < -1.0 && before.fore_aft_growth_rates[0] > 0.0);
     let (adapted, adapted_swing) = braking_swing(0.035, None, &windows);
+    // Without the vehicle-load check the choice is the start posture's
+    // alone (the halved gains) and the loads are not analysed.
+    let mut p = adapted.parameters().clone();
+    p.controller_check_vehicle_loads = false;
+    let unchecked = Arm::initialized(p, *adapted.inputs(), 0.0).unwrap();
+    let scale = unchecked.feedback_scale();
+    assert_eq!(
+        scale.elbow,
+        GainFactors {
+            proportional: 0.5,
+            derivative: 0.5
+        }
+    );
+    assert!(
+        scale.fore_aft_growth_rates.iter().all(|r| r.is_nan()),
+        "{scale:?}"
+    );
     let chosen = adapted.feedback_scale();
     assert!(chosen.growth_rate < -1.0, "{chosen:?}");
     assert!(chosen.fore_aft_growth_rates[0] < 0.0, "{chosen:?}");
@@ -317,6 +335,36 @@ fn a_hold_that_would_grow_under_a_vehicle_load_is_warned_about() {
     assert!(!pushed
         .log
         .has(fmi2Status::fmi2Warning, &["under a braking"]));
+    // Without the vehicle-load check the same halved gains are not
+    // analysed under the loads: no warning (their start decays fast enough).
+    let unchecked = Fmu::new();
+    for (name, value) in [
+        ("elbow.angle_start", start),
+        ("neural_delay", 0.035),
+        ("elbow.target", start),
+        ("human.pid.elbow.kp", 0.5 * elbow.kp),
+        ("human.pid.elbow.ki", 0.5 * elbow.ki),
+        ("human.pid.elbow.kd", 0.5 * elbow.kd),
+        ("human.pid.forearm.kp", 0.5 * forearm.kp),
+        ("human.pid.forearm.ki", 0.5 * forearm.ki),
+        ("human.pid.forearm.kd", 0.5 * forearm.kd),
+    ] {
+        assert_eq!(
+            unchecked.set_real(name, value),
+            fmi2Status::fmi2OK,
+            "{name}"
+        );
+    }
+    for (name, value) in [
+        ("controller.adapt_gains", false),
+        ("controller.check_vehicle_loads", false),
+    ] {
+        assert_eq!(unchecked.set_boolean(name, value), fmi2Status::fmi2OK);
+    }
+    assert_eq!(
+        unchecked.initialize_allowing_instability(),
+        fmi2Status::fmi2OK
+    );
     // Braced, the 35 ms hold decays under both loads: no warning.
     let braced = Fmu::new();
     for (name, value) in [

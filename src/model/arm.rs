@@ -378,7 +378,8 @@ impl Arm {
         // Outside the paper's own configuration the hold must also decay
         // under a sustained 1 g braking ([`FORE_AFT_LOADS`]): the loaded
         // hold's loop can grow where the start's decays.
-        let check_braking = !is_paper_as_tuned(&parameters);
+        let check_braking =
+            parameters.controller_check_vehicle_loads && !is_paper_as_tuned(&parameters);
         let braking_growth = |scale: FeedbackScale| -> Result<f64, SetupError> {
             if !check_braking {
                 return Ok(f64::NAN);
@@ -486,7 +487,7 @@ impl Arm {
         // Both loads with the chosen gains (the braking one is known
         // already where the search analysed it).
         for (rate, load) in best.fore_aft_growth_rates.iter_mut().zip(FORE_AFT_LOADS) {
-            if rate.is_nan() {
+            if rate.is_nan() && arm.parameters.controller_check_vehicle_loads {
                 *rate = arm.growth_under_fore_aft_load(load)?;
             }
         }

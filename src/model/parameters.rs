@@ -70,6 +70,12 @@ pub struct Parameters {
     /// feedback gains when the linearised closed loop at the start posture
     /// would not decay (see `Arm::initialized`); false: use them as given.
     pub controller_adapt_gains: bool,
+    /// `controller.check_vehicle_loads`: at initialization, also analyse the
+    /// hold under a sustained 1 g braking and push ([`crate::model::arm::FORE_AFT_LOADS`]),
+    /// warn where it grows and, with `controller_adapt_gains`, require the
+    /// braking hold to decay; false: the start posture only (two analyses
+    /// fewer).
+    pub controller_check_vehicle_loads: bool,
     /// `human.max_excitation` (1): the voluntary command's soft upper limit.
     pub human_max_excitation: f64,
     /// `human.activation_tracking_time` (s): time constant in which the
@@ -142,6 +148,7 @@ impl Default for Parameters {
             body_stature: REFERENCE_STATURE,
             body_mass: REFERENCE_BODY_MASS,
             controller_adapt_gains: true,
+            controller_check_vehicle_loads: true,
             human_max_excitation: 0.9,
             human_activation_tracking_time: 0.01,
             // Human-mode servo: model assumptions, tuned by hand on the

@@ -82,6 +82,10 @@ class Arm:
         if VALGRIND_ELBOW_START is not None:
             for name in ("elbow.angle_start", "elbow.target"):
                 self.set(name, VALGRIND_ELBOW_START)
+            # The start posture's analysis only: the vehicle-load analyses
+            # triple the initialization under valgrind, and the C harness
+            # runs them there.
+            self.slave.setBoolean([self.vr("controller.check_vehicle_loads")], [False])
         self.slave.setupExperiment(startTime=0.0, stopTime=stop_time)
         self.slave.enterInitializationMode()
         self.slave.exitInitializationMode()
