@@ -28,6 +28,12 @@ section "cargo test"
 cargo test --workspace
 section "package"
 bash scripts/package.sh
+# The developer loop: packaging again with nothing changed compiles nothing
+# (the packager's inner library build keeps the outer build's features).
+if cargo run --release -p package 2>&1 | grep -E "^ *Compiling"; then
+    echo "test.sh: packaging again recompiled the crates above" >&2
+    exit 1
+fi
 section "pytest"
 .venv/bin/python -m pytest tests/python -q
 

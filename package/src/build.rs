@@ -61,7 +61,12 @@ fn json_string_field(json: &str, key: &str) -> Option<String> {
     None
 }
 
-/// Runs `cargo build --release --lib -p activearm`; returns the library path.
+/// Runs `cargo build --release --lib -p activearm -p package`; returns the
+/// library path. `-p package` keeps the features of the build this runs in
+/// (`cargo run -p package`): built alone, the library's build script got
+/// other features of its build dependencies (shared with the packager's
+/// proc-macros), so each of the two builds invalidated the other's library
+/// and every packaging recompiled it.
 pub fn build_library(workspace: &Path, target: &Path) -> Result<PathBuf> {
     println!("building the model library (release)");
     let status = Command::new(cargo())
@@ -71,13 +76,15 @@ pub fn build_library(workspace: &Path, target: &Path) -> Result<PathBuf> {
             "--lib",
             "-p",
             "activearm",
+            "-p",
+            "package",
             "--manifest-path",
         ])
         .arg(workspace.join("Cargo.toml"))
         .status()
         .context("could not run `cargo build`")?;
     if !status.success() {
-        bail!("`cargo build --release --lib -p activearm` failed ({status})");
+        bail!("`cargo build --release --lib -p activearm -p package` failed ({status})");
     }
     let library = target.join("release").join("libactivearm.so");
     if !library.is_file() {
