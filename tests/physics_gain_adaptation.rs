@@ -267,14 +267,12 @@ fn the_gains_hold_the_posture_under_braking_too() {
     assert!(adapted_swing[1] < 0.005, "adapted: {adapted_swing:?}");
 }
 
-#[test]
-fn a_hold_that_would_grow_under_a_vehicle_load_is_warned_about() {
-    // The halved gains (no adaptation) at the 35 ms hold above: warned
-    // about the braking. With adaptation, the braking hold decays, but holding the
-    // elbow at 0.2 rad with 0.5 kg and the upper arm raised 0.5 rad the
-    // hold under a push (not adapted to) grows: warned about the push.
+/// An FMU holding the elbow at 60° behind a 35 ms delay with human mode's
+/// feedback gains halved (the start posture's choice before the braking
+/// check).
+fn halved_gains_at_60_degrees() -> Fmu {
+    let fmu = Fmu::new();
     let start = std::f64::consts::FRAC_PI_3;
-    let given = Fmu::new();
     let defaults = Parameters::default();
     let (elbow, forearm) = (defaults.human_pid_elbow, defaults.human_pid_forearm);
     for (name, value) in [
@@ -288,8 +286,19 @@ fn a_hold_that_would_grow_under_a_vehicle_load_is_warned_about() {
         ("human.pid.forearm.ki", 0.5 * forearm.ki),
         ("human.pid.forearm.kd", 0.5 * forearm.kd),
     ] {
-        assert_eq!(given.set_real(name, value), fmi2Status::fmi2OK, "{name}");
+        assert_eq!(fmu.set_real(name, value), fmi2Status::fmi2OK, "{name}");
     }
+    fmu
+}
+
+#[test]
+fn a_hold_that_would_grow_under_a_vehicle_load_is_warned_about() {
+    // The halved gains (no adaptation) at the 35 ms hold above: warned
+    // about the braking. With adaptation, the braking hold decays, but holding the
+    // elbow at 0.2 rad with 0.5 kg and the upper arm raised 0.5 rad the
+    // hold under a push (not adapted to) grows: warned about the push.
+    let start = std::f64::consts::FRAC_PI_3;
+    let given = halved_gains_at_60_degrees();
     assert_eq!(
         given.set_boolean("controller.adapt_gains", false),
         fmi2Status::fmi2OK
@@ -337,24 +346,7 @@ fn a_hold_that_would_grow_under_a_vehicle_load_is_warned_about() {
         .has(fmi2Status::fmi2Warning, &["under a braking"]));
     // Without the vehicle-load check the same halved gains are not
     // analysed under the loads: no warning (their start decays fast enough).
-    let unchecked = Fmu::new();
-    for (name, value) in [
-        ("elbow.angle_start", start),
-        ("neural_delay", 0.035),
-        ("elbow.target", start),
-        ("human.pid.elbow.kp", 0.5 * elbow.kp),
-        ("human.pid.elbow.ki", 0.5 * elbow.ki),
-        ("human.pid.elbow.kd", 0.5 * elbow.kd),
-        ("human.pid.forearm.kp", 0.5 * forearm.kp),
-        ("human.pid.forearm.ki", 0.5 * forearm.ki),
-        ("human.pid.forearm.kd", 0.5 * forearm.kd),
-    ] {
-        assert_eq!(
-            unchecked.set_real(name, value),
-            fmi2Status::fmi2OK,
-            "{name}"
-        );
-    }
+    let unchecked = halved_gains_at_60_degrees();
     for (name, value) in [
         ("controller.adapt_gains", false),
         ("controller.check_vehicle_loads", false),
