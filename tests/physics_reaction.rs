@@ -28,12 +28,8 @@ struct Sample {
 fn run(inputs_during: Inputs, parameters: Parameters) -> (Arm, Vec<Sample>) {
     // The upper arm moves as the inputs say from the start (set once: the
     // model continues it at constant acceleration).
-    let start = Inputs {
-        shoulder_flexion: inputs_during.shoulder_flexion,
-        shoulder_flexion_velocity: inputs_during.shoulder_flexion_velocity,
-        shoulder_flexion_acceleration: inputs_during.shoulder_flexion_acceleration,
-        ..Inputs::holding(parameters.elbow_angle_start, 0.0)
-    };
+    let start = Inputs::holding(parameters.elbow_angle_start, 0.0)
+        .with_upper_arm(inputs_during.upper_arm());
     let mut arm = Arm::initialized(parameters, start, 0.0).unwrap();
     arm.set_inputs(inputs_during).unwrap();
     let mut samples = Vec::new();

@@ -33,15 +33,6 @@ fn raising(time: f64) -> UpperArmMotion {
     }
 }
 
-fn with_upper_arm(inputs: Inputs, motion: UpperArmMotion) -> Inputs {
-    Inputs {
-        shoulder_flexion: motion.flexion,
-        shoulder_flexion_velocity: motion.flexion_velocity,
-        shoulder_flexion_acceleration: motion.flexion_acceleration,
-        ..inputs
-    }
-}
-
 /// Elbow and pronation angles every 10 ms over 1.5 s, the host setting the
 /// upper arm's motion every `host_step` (s).
 fn held_elbow_while_raising(parameters: &Parameters, host_step: f64) -> Vec<(f64, f64)> {
@@ -51,7 +42,7 @@ fn held_elbow_while_raising(parameters: &Parameters, host_step: f64) -> Vec<(f64
     let mut angles = Vec::new();
     for k in 0..150 * per_sample {
         let time = k as f64 * host_step;
-        arm.set_inputs(with_upper_arm(hold, raising(time))).unwrap();
+        arm.set_inputs(hold.with_upper_arm(raising(time))).unwrap();
         arm.advance(host_step).unwrap();
         if (k + 1) % per_sample == 0 {
             let o = arm.outputs();
@@ -123,7 +114,7 @@ fn a_turning_upper_arm_leaves_the_forearm_behind() {
         flexion_velocity: rate,
         flexion_acceleration: acceleration,
     };
-    arm.set_inputs(with_upper_arm(start, turning)).unwrap();
+    arm.set_inputs(start.with_upper_arm(turning)).unwrap();
     let (elbow_before, forearm) = (arm.state().elbow_angle, arm.state().forearm_angle);
     let rates = arm.rates(arm.time(), arm.state(), None);
     let segments = physics.segments;
@@ -174,9 +165,9 @@ fn other_inputs_and_a_saved_state_leave_the_upper_arm_going() {
         flexion_velocity: 1.0,
         flexion_acceleration: 0.0,
     };
-    let mut arm = Arm::initialized(p, with_upper_arm(hold, swing), 0.0).unwrap();
+    let mut arm = Arm::initialized(p, hold.with_upper_arm(swing), 0.0).unwrap();
     arm.advance(0.3).unwrap();
-    arm.set_inputs(with_upper_arm(Inputs::holding(1.2, 0.0), swing))
+    arm.set_inputs(Inputs::holding(1.2, 0.0).with_upper_arm(swing))
         .unwrap();
     let snapshot = arm.snapshot();
     arm.advance(0.2).unwrap();
@@ -201,7 +192,7 @@ fn the_biarticular_muscles_follow_the_shoulder_as_it_moves() {
     let mut arm = Arm::initialized(Parameters::relaxed(1.0), start, 0.0).unwrap();
     let hanging = arm.outputs().force;
     let raised = UpperArmMotion::held(1.2);
-    arm.set_inputs(with_upper_arm(start, raised)).unwrap();
+    arm.set_inputs(start.with_upper_arm(raised)).unwrap();
     let state = *arm.state();
     let force = arm.outputs().force;
     let taken = muscles_at_shoulder_flexion(1.2);
@@ -232,10 +223,10 @@ fn the_biarticular_muscles_follow_the_shoulder_as_it_moves() {
     assert!(r_s < 0.0);
     let turning = Inputs {
         shoulder_flexion_velocity: 2.0,
-        ..with_upper_arm(start, raised)
+        ..start.with_upper_arm(raised)
     };
     let mut fast =
-        Arm::initialized(Parameters::default(), with_upper_arm(start, raised), 0.0).unwrap();
+        Arm::initialized(Parameters::default(), start.with_upper_arm(raised), 0.0).unwrap();
     let force_still = fast.outputs().force[MuscleId::TRIlong.index()];
     fast.set_inputs(turning).unwrap();
     let force_turning = fast.outputs().force[MuscleId::TRIlong.index()];

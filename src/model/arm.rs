@@ -380,17 +380,17 @@ impl Arm {
         // hold's loop can grow where the start's decays.
         let check_braking =
             parameters.controller_check_vehicle_loads && !is_paper_as_tuned(&parameters);
-        let braking_growth = |scale: FeedbackScale| -> Result<f64, SetupError> {
+        let braking_growth = |scale: FeedbackScale| -> f64 {
             if !check_braking {
-                return Ok(f64::NAN);
+                return f64::NAN;
             }
-            Ok(Arm::growth_under_load(
+            Arm::growth_under_load(
                 &parameters,
                 holding_inputs,
                 FORE_AFT_LOADS[0],
                 start_time,
                 scale,
-            ))
+            )
         };
         // The rank of a choice from its start growth and its braking hold's
         // growth (1/s): negative = acceptable (the start decays at the
@@ -417,7 +417,7 @@ impl Arm {
             given_growth_rate: given,
             ..FeedbackScale::GIVEN
         };
-        best.fore_aft_growth_rates[0] = braking_growth(best)?;
+        best.fore_aft_growth_rates[0] = braking_growth(best);
         let decays_enough = rank(given, best.fore_aft_growth_rates[0]) < 0.0;
         if arm.parameters.controller_adapt_gains && !decays_enough {
             let factors: &[(f64, f64)] = match arm.parameters.controller_mode {
@@ -431,11 +431,10 @@ impl Arm {
             // Tries the factors in turn; keeps the best, stops at the first
             // that is acceptable.
             let mut search = |candidates: &mut dyn Iterator<Item = (GainFactors, GainFactors)>,
-                              best: &mut FeedbackScale|
-             -> Result<(), SetupError> {
+                              best: &mut FeedbackScale| {
                 for (elbow, forearm) in candidates {
                     if rank(best.growth_rate, best.fore_aft_growth_rates[0]) < 0.0 {
-                        return Ok(());
+                        return;
                     }
                     // The best so far is analysed already (the given gains
                     // at first, a pass's result in the later passes).
@@ -453,7 +452,7 @@ impl Arm {
                     // The braking hold matters only where the start decays
                     // fast enough.
                     let braking = if growth < -required {
-                        braking_growth(candidate)?
+                        braking_growth(candidate)
                     } else {
                         f64::NAN
                     };
@@ -468,7 +467,6 @@ impl Arm {
                         };
                     }
                 }
-                Ok(())
             };
             // The same factors on both joints first; then, from the best of
             // those, each joint's alone (a loop may be limited by one joint:
@@ -477,18 +475,18 @@ impl Arm {
             search(
                 &mut factors.iter().map(|f| (factor(f), factor(f))),
                 &mut best,
-            )?;
+            );
             let forearm = best.forearm;
-            search(&mut factors.iter().map(|f| (factor(f), forearm)), &mut best)?;
+            search(&mut factors.iter().map(|f| (factor(f), forearm)), &mut best);
             let elbow = best.elbow;
-            search(&mut factors.iter().map(|f| (elbow, factor(f))), &mut best)?;
+            search(&mut factors.iter().map(|f| (elbow, factor(f))), &mut best);
         }
         let mut arm = Arm::with_feedback_scale(parameters, inputs, start_time, best)?;
         // Both loads with the chosen gains (the braking one is known
         // already where the search analysed it).
         for (rate, load) in best.fore_aft_growth_rates.iter_mut().zip(FORE_AFT_LOADS) {
             if rate.is_nan() && arm.parameters.controller_check_vehicle_loads {
-                *rate = arm.growth_under_fore_aft_load(load)?;
+                *rate = arm.growth_under_fore_aft_load(load);
             }
         }
         arm.feedback_scale = best;
@@ -501,11 +499,8 @@ impl Arm {
     /// posture with this arm's feedback gains, under the start inputs with
     /// `shoulder_acceleration_x` (m/s²) added: a sustained fore-aft vehicle
     /// load (braking: negative), whose hold the start analysis does not see.
-    pub fn growth_under_fore_aft_load(
-        &self,
-        shoulder_acceleration_x: f64,
-    ) -> Result<f64, SetupError> {
-        Ok(Arm::growth_under_load(
+    pub fn growth_under_fore_aft_load(&self, shoulder_acceleration_x: f64) -> f64 {
+        Arm::growth_under_load(
             &self.parameters,
             Inputs {
                 elbow_target: self.parameters.elbow_angle_start,
@@ -515,7 +510,7 @@ impl Arm {
             shoulder_acceleration_x,
             self.start_time,
             self.feedback_scale,
-        ))
+        )
     }
 
     /// The growth rate (1/s) holding `holding_inputs` with
@@ -1437,10 +1432,8 @@ impl Arm {
             let segments = &self.physics.segments;
             let total_flexion = upper_arm.flexion + state.elbow_angle;
             let hand = forearm_axis(total_flexion) * segments.hand_distance;
-            let elbow_centre_acceleration: [f64; 3] =
-                (nalgebra::Vector3::from(loads.shoulder_acceleration)
-                    + upper_arm.elbow_acceleration(segments.upper_arm_length))
-                .into();
+            let elbow_centre_acceleration = upper_arm
+                .elbow_centre_acceleration(&loads.shoulder_acceleration, segments.upper_arm_length);
             let reaction = elbow_reaction(
                 segments,
                 &ForearmMotion {

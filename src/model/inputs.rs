@@ -89,6 +89,16 @@ impl Inputs {
         }
     }
 
+    /// These inputs with the upper arm moving as `motion`.
+    pub fn with_upper_arm(self, motion: UpperArmMotion) -> Self {
+        Inputs {
+            shoulder_flexion: motion.flexion,
+            shoulder_flexion_velocity: motion.flexion_velocity,
+            shoulder_flexion_acceleration: motion.flexion_acceleration,
+            ..self
+        }
+    }
+
     /// Checks every input; the error names the first invalid one by its FMU name.
     pub fn validate(&self) -> Result<(), InputError> {
         check_input("elbow.target", self.elbow_target, MAX_TARGET)?;

@@ -167,10 +167,10 @@ fn motion_under(
         forearm_muscle_moment += tension * path.forearm_moment_arm;
     }
     // Passive joints, gravity, vehicle motion and hand loads; then motion.
-    let elbow_centre_acceleration: [f64; 3] =
-        (nalgebra::Vector3::from(loads.shoulder_acceleration)
-            + upper_arm.elbow_acceleration(physics.segments.upper_arm_length))
-        .into();
+    let elbow_centre_acceleration = upper_arm.elbow_centre_acceleration(
+        &loads.shoulder_acceleration,
+        physics.segments.upper_arm_length,
+    );
     let (elbow_external, forearm_external) = external_moments(
         &physics.segments,
         upper_arm.flexion + motion.elbow_angle,

@@ -89,6 +89,17 @@ impl UpperArmMotion {
             * length
     }
 
+    /// The elbow centre's acceleration (m/s², world frame): the shoulder
+    /// joint centre's, `shoulder_acceleration`, plus this rotation's
+    /// ([`UpperArmMotion::elbow_acceleration`]).
+    pub fn elbow_centre_acceleration(
+        &self,
+        shoulder_acceleration: &[f64; 3],
+        length: f64,
+    ) -> [f64; 3] {
+        (Vector3::from(*shoulder_acceleration) + self.elbow_acceleration(length)).into()
+    }
+
     /// Velocity (m/s) of the elbow centre relative to the shoulder joint
     /// centre: L·q̇·u′.
     pub fn elbow_velocity(&self, length: f64) -> Vector3<f64> {
