@@ -219,7 +219,7 @@ impl Allocation {
         muscles: &MuscleStates,
     ) -> Self {
         let segments = &physics.segments;
-        let (elbow_inertia, _) = segments.elbow_inertia(forearm.angle);
+        let (elbow_inertia, elbow_inertia_slope) = segments.elbow_inertia(forearm.angle);
         let (gravity, _) = external_moments(
             segments,
             shoulder_flexion + elbow.angle,
@@ -227,10 +227,16 @@ impl Allocation {
             &[0.0; 3],
             &[0.0; 3],
         );
+        // The inverse of `dynamics::accelerations` (the upper arm held),
+        // with the centrifugal and Coriolis terms of the elbow inertia's
+        // change with pronation: the model's motion then is the desired one
+        // wherever no muscle is at a limit.
         let mut elbow_needed = elbow_inertia * elbow.acceleration
+            + elbow_inertia_slope * elbow.velocity * forearm.velocity
             - gravity
             - physics.elbow_joint.moment(elbow.angle, elbow.velocity);
         let mut forearm_needed = segments.forearm_axial_inertia * forearm.acceleration
+            - 0.5 * elbow_inertia_slope * elbow.velocity * elbow.velocity
             - physics
                 .forearm_joint
                 .moment(forearm.angle, forearm.velocity);
@@ -430,5 +436,74 @@ impl Allocation {
             };
         }
         active
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::musculoskeletal::{response_with, ExternalLoads};
+    use crate::model::{Arm, Inputs, Parameters};
+
+    #[test]
+    fn the_allocation_inverts_the_models_motion_while_it_moves() {
+        // Flexing fast while supinating, pronated (the elbow inertia changes
+        // with pronation there): the active states the allocation gives make
+        // the model's own equations of motion reach the desired
+        // accelerations, centrifugal and Coriolis terms included.
+        let arm = Arm::initialized(Parameters::default(), Inputs::holding(1.0, 0.8), 0.0).unwrap();
+        let physics = arm.physics();
+        let (elbow, forearm) = (
+            DesiredMotion {
+                angle: 1.0,
+                velocity: 6.0,
+                acceleration: 40.0,
+            },
+            DesiredMotion {
+                angle: 0.8,
+                velocity: -4.0,
+                acceleration: -20.0,
+            },
+        );
+        let motion = JointMotion {
+            elbow_angle: elbow.angle,
+            elbow_velocity: elbow.velocity,
+            forearm_angle: forearm.angle,
+            forearm_velocity: forearm.velocity,
+        };
+        let posture = UpperArmMotion::held(0.0);
+        let muscles = MuscleStates::new(physics, 1.0, &posture, &motion);
+        let allocation =
+            Allocation::with_muscles(physics, 0.0, 0.0, 1.0, &elbow, &forearm, &muscles);
+        let active = allocation.active(0.0, 0.0);
+        assert!(
+            active.iter().all(|&a| (0.0..0.9).contains(&a)),
+            "{active:?}"
+        );
+        let reached = response_with(
+            physics,
+            &posture,
+            &motion,
+            &muscles,
+            &active,
+            &ExternalLoads::default(),
+        );
+        // The velocity terms are far above the tolerance here (0.14 and
+        // 6.7 rad/s²): leaving them out fails the test.
+        let (inertia, slope) = physics.segments.elbow_inertia(forearm.angle);
+        let elbow_term = slope * elbow.velocity * forearm.velocity / inertia;
+        let forearm_term =
+            0.5 * slope * elbow.velocity.powi(2) / physics.segments.forearm_axial_inertia;
+        assert!(elbow_term.abs() > 0.1 && forearm_term.abs() > 5.0);
+        assert!(
+            (reached.elbow_acceleration - elbow.acceleration).abs() < 1e-6,
+            "{}",
+            reached.elbow_acceleration
+        );
+        assert!(
+            (reached.forearm_acceleration - forearm.acceleration).abs() < 1e-6,
+            "{}",
+            reached.forearm_acceleration
+        );
     }
 }
