@@ -1,8 +1,10 @@
 //! Fuzzes sequences of FMI 2.0 calls on up to three instances and three FMU
-//! states: any call in any state, with arbitrary value references, values,
-//! times and NULL pointers where the standard lets a careless host pass
-//! them. A crash, a panic (even one the panic boundary would catch) or a
-//! non-finite output after an fmi2OK step is a finding.
+//! states: any call in any state, Co-Simulation and Model Exchange, with
+//! arbitrary value references, values, times, state vectors, lengths and
+//! NULL pointers where the standard lets a careless host pass them. A
+//! crash, a panic (even one the panic boundary would catch), a non-finite
+//! output after an fmi2OK step or a non-finite derivative returned with
+//! fmi2OK is a finding.
 #![no_main]
 
 use std::ffi::CString;
@@ -44,7 +46,7 @@ impl Host {
         let op = r.u8();
         let k = (r.u8() as usize) % SLOTS;
         let c = self.c[k];
-        match op % 20 {
+        match op % 21 {
             0 if c.is_null() => {
                 let name = match r.u8() % 4 {
                     0 => c"".as_ptr(),
@@ -62,7 +64,7 @@ impl Host {
                 } else {
                     self.guid.as_ptr()
                 };
-                let fmu_type = fmi2Type(i32::from(r.u8() % 8 == 0) ^ 1);
+                let fmu_type = fmi2Type(i32::from(r.u8() % 4 == 0) ^ 1);
                 self.c[k] = fmi2Instantiate(
                     name,
                     fmu_type,
@@ -278,7 +280,98 @@ impl Host {
                     _ => fmi2GetDirectionalDerivative(c, &vr, 1, &vr, 1, &1.0, &mut value),
                 };
             }
+            20 => self.model_exchange(c, k, r),
             _ => {}
+        }
+    }
+
+    /// One Model Exchange call (any state, any instance type): time, the
+    /// state vector (perturbed, of any length), derivatives, event
+    /// indicators, nominals and the event/continuous-time modes.
+    unsafe fn model_exchange(&mut self, c: fmi2Component, k: usize, r: &mut Reader) {
+        let count = match r.u8() % 8 {
+            0 => (r.u8() % 40) as usize,
+            _ => CONTINUOUS_STATE_COUNT,
+        };
+        let null = r.u8() % 16 == 0;
+        match r.u8() % 9 {
+            0 => {
+                let time = match r.u8() % 4 {
+                    0 => r.real(),
+                    _ => self.time[k] + 1e-3 * f64::from(r.u8()) / 255.0,
+                };
+                if fmi2SetTime(c, time) == fmi2Status::fmi2OK {
+                    self.time[k] = time;
+                }
+            }
+            1 => {
+                let mut x = vec![0.0; count];
+                if fmi2GetContinuousStates(c, x.as_mut_ptr(), count) == fmi2Status::fmi2OK {
+                    for _ in 0..(r.u8() % 3) {
+                        let at = r.u8() as usize % count.max(1);
+                        if let Some(v) = x.get_mut(at) {
+                            *v = if r.u8() % 4 == 0 { r.real() } else { *v + 1e-3 };
+                        }
+                    }
+                }
+                let p = if null { ptr::null() } else { x.as_ptr() };
+                fmi2SetContinuousStates(c, p, count);
+            }
+            2 => {
+                let mut dx = vec![f64::NAN; count];
+                let p = if null {
+                    ptr::null_mut()
+                } else {
+                    dx.as_mut_ptr()
+                };
+                if fmi2GetDerivatives(c, p, count) == fmi2Status::fmi2OK {
+                    assert!(
+                        dx.iter().all(|v| v.is_finite()),
+                        "derivatives {dx:?} with fmi2OK"
+                    );
+                }
+            }
+            3 => {
+                let mut x = vec![0.0; count];
+                let p = if null {
+                    ptr::null_mut()
+                } else {
+                    x.as_mut_ptr()
+                };
+                fmi2GetNominalsOfContinuousStates(c, p, count);
+            }
+            4 => {
+                let n = (r.u8() % 2) as usize;
+                let mut z = [0.0; 1];
+                fmi2GetEventIndicators(c, z.as_mut_ptr(), n);
+            }
+            5 => {
+                fmi2EnterEventMode(c);
+            }
+            6 => {
+                let mut info = fmi2EventInfo {
+                    newDiscreteStatesNeeded: 0,
+                    terminateSimulation: 0,
+                    nominalsOfContinuousStatesChanged: 0,
+                    valuesOfContinuousStatesChanged: 0,
+                    nextEventTimeDefined: 0,
+                    nextEventTime: 0.0,
+                };
+                let p = if null { ptr::null_mut() } else { &mut info };
+                fmi2NewDiscreteStates(c, p);
+            }
+            7 => {
+                fmi2EnterContinuousTimeMode(c);
+            }
+            _ => {
+                let (mut enter, mut terminate) = (0, 0);
+                let (pe, pt) = if null {
+                    (ptr::null_mut(), ptr::null_mut())
+                } else {
+                    (&mut enter as *mut _, &mut terminate as *mut _)
+                };
+                fmi2CompletedIntegratorStep(c, i32::from(r.u8() & 1), pe, pt);
+            }
         }
     }
 
