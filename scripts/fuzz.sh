@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Fuzzes the FMI C API with libFuzzer: fuzz/fuzz_targets/api_sequence.rs
-# (call sequences on several instances) and deserialize.rs (FMU state
-# blobs). Stable Rust: the libfuzzer-sys crate builds libFuzzer itself, and
+# (FMI 2.0 call sequences on several instances, Co-Simulation and Model
+# Exchange), fmi3_sequence.rs (the same for FMI 3.0) and deserialize.rs (FMU
+# state blobs). Stable Rust: the libfuzzer-sys crate builds libFuzzer itself, and
 # SanitizerCoverage is switched on with LLVM flags (cargo fuzz would need
 # nightly for -Zsanitizer). No AddressSanitizer: the FMU's unsafe code is
 # checked under valgrind instead (scripts/valgrind.sh); the fuzz targets
@@ -27,7 +28,7 @@ export RUSTFLAGS="-Cpasses=sancov-module -Cllvm-args=-sanitizer-coverage-level=4
 bin=fuzz/target/$triple/release
 
 status=0
-for target in api_sequence deserialize; do
+for target in api_sequence fmi3_sequence deserialize; do
     mkdir -p "fuzz/corpus/$target" "fuzz/artifacts/$target"
     regressions=(fuzz/regressions/"$target"/*)
     if [[ -e ${regressions[0]} ]]; then

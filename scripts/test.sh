@@ -44,7 +44,7 @@ section "pytest"
 # Robustness (issue 5): the 64-instance stress test (in the dev profile,
 # which is optimized (opt-level 2) and keeps debug assertions and overflow
 # checks: as fast here as a release build, whose extra build took 2 min), a
-# bounded fuzz run of both targets (longer: bash scripts/fuzz.sh 600), and
+# bounded fuzz run of the three targets (longer: bash scripts/fuzz.sh 600), and
 # the FMU under valgrind (all fmpy robustness tests: scripts/valgrind.sh --full).
 # Valgrind (single-threaded, the longest step, on its own unzipped copy of the
 # packaged FMU) runs in the background beside the stress test and the fuzz
@@ -57,7 +57,7 @@ trap 'kill "$valgrind_pid" 2>/dev/null || true; rm -f "$valgrind_log"' EXIT
 section "stress (64 instances x 10 s)"
 cargo test -q --test robustness_stress -- --include-ignored --nocapture
 section "fuzz"
-bash scripts/fuzz.sh "${FUZZ_SECONDS:-15}"
+bash scripts/fuzz.sh "${FUZZ_SECONDS:-10}"
 section "valgrind (waiting for it)"
 valgrind_status=0
 wait "$valgrind_pid" || valgrind_status=$?
