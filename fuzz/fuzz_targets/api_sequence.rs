@@ -12,12 +12,12 @@ use std::ptr;
 
 use activearm::fmi::*;
 use activearm::variables;
-use activearm_fuzz::{callbacks, Reader};
+use activearm_fuzz::{callbacks, corrupt, drive, state_count, Host, Reader};
 use libfuzzer_sys::fuzz_target;
 
 const SLOTS: usize = 3;
 
-struct Host {
+struct Fmi2Host {
     c: [fmi2Component; SLOTS],
     /// The host's idea of each instance's time (s).
     time: [f64; SLOTS],
@@ -37,12 +37,13 @@ fn value_reference(r: &mut Reader) -> fmi2ValueReference {
     }
 }
 
-impl Host {
+impl Fmi2Host {
     fn live(&self) -> Option<fmi2Component> {
         self.c.iter().copied().find(|c| !c.is_null())
     }
 
-    unsafe fn step(&mut self, r: &mut Reader) {
+    /// One call the input picks.
+    unsafe fn call(&mut self, r: &mut Reader) {
         let op = r.u8();
         let k = (r.u8() as usize) % SLOTS;
         let c = self.c[k];
@@ -207,16 +208,7 @@ impl Host {
                 {
                     return;
                 }
-                for _ in 0..(r.u8() % 3) {
-                    let at = r.u16() as usize % bytes.len().max(1);
-                    if let Some(b) = bytes.get_mut(at) {
-                        *b ^= r.u8();
-                    }
-                }
-                let len = match r.u8() % 8 {
-                    0 => r.u16() as usize % (bytes.len() + 1),
-                    _ => bytes.len(),
-                };
+                let len = corrupt(r, &mut bytes);
                 fmi2DeSerializeFMUstate(c, bytes.as_ptr().cast(), len, &mut self.states[to]);
             }
             16 => {
@@ -289,10 +281,7 @@ impl Host {
     /// state vector (perturbed, of any length), derivatives, event
     /// indicators, nominals and the event/continuous-time modes.
     unsafe fn model_exchange(&mut self, c: fmi2Component, k: usize, r: &mut Reader) {
-        let count = match r.u8() % 8 {
-            0 => (r.u8() % 40) as usize,
-            _ => CONTINUOUS_STATE_COUNT,
-        };
+        let count = state_count(r, CONTINUOUS_STATE_COUNT);
         let null = r.u8() % 16 == 0;
         match r.u8() % 9 {
             0 => {
@@ -377,7 +366,7 @@ impl Host {
 
     /// Frees every state (through any instance, making one if needed) and
     /// every instance.
-    unsafe fn finish(&mut self) {
+    unsafe fn free_all(&mut self) {
         if self.states.iter().any(|s| !s.is_null()) {
             let c = match self.live() {
                 Some(c) => c,
@@ -406,8 +395,17 @@ impl Host {
     }
 }
 
+impl Host for Fmi2Host {
+    unsafe fn step(&mut self, r: &mut Reader) {
+        self.call(r)
+    }
+    unsafe fn finish(&mut self) {
+        self.free_all()
+    }
+}
+
 fuzz_target!(|data: &[u8]| {
-    let mut host = Host {
+    let mut host = Fmi2Host {
         c: [ptr::null_mut(); SLOTS],
         time: [0.0; SLOTS],
         states: [ptr::null_mut(); SLOTS],
@@ -415,14 +413,5 @@ fuzz_target!(|data: &[u8]| {
         guid: CString::new(activearm::GUID).unwrap(),
         long_name: CString::new("n".repeat(10_000)).unwrap(),
     };
-    let mut r = Reader(data);
-    let mut calls = 0;
-    // SAFETY: every pointer passed is valid or NULL, as the standard allows.
-    unsafe {
-        while !r.is_empty() && calls < 200 {
-            host.step(&mut r);
-            calls += 1;
-        }
-        host.finish();
-    }
+    drive(&mut host, data);
 });

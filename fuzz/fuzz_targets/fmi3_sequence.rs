@@ -13,7 +13,7 @@ use std::ptr;
 use activearm::fmi::fmi3_exports::*;
 use activearm::fmi::CONTINUOUS_STATE_COUNT;
 use activearm::variables;
-use activearm_fuzz::Reader;
+use activearm_fuzz::{corrupt, drive, state_count, Host, Reader};
 use fmi3::types::*;
 use fmi3::value_references::{BOOLEAN_BASE, ENUMERATION_BASE};
 use libfuzzer_sys::fuzz_target;
@@ -34,7 +34,7 @@ unsafe extern "C" fn read_all(
     }
 }
 
-struct Host {
+struct Fmi3Host {
     c: [fmi3Instance; SLOTS],
     time: [f64; SLOTS],
     states: [fmi3FMUState; SLOTS],
@@ -55,8 +55,9 @@ fn value_reference(r: &mut Reader) -> fmi3ValueReference {
     }
 }
 
-impl Host {
-    unsafe fn step(&mut self, r: &mut Reader) {
+impl Fmi3Host {
+    /// One call the input picks.
+    unsafe fn call(&mut self, r: &mut Reader) {
         let op = r.u8();
         let k = (r.u8() as usize) % SLOTS;
         let c = self.c[k];
@@ -244,16 +245,7 @@ impl Host {
                 {
                     return;
                 }
-                for _ in 0..(r.u8() % 3) {
-                    let at = r.u16() as usize % bytes.len().max(1);
-                    if let Some(b) = bytes.get_mut(at) {
-                        *b ^= r.u8();
-                    }
-                }
-                let len = match r.u8() % 8 {
-                    0 => r.u16() as usize % (bytes.len() + 1),
-                    _ => bytes.len(),
-                };
+                let len = corrupt(r, &mut bytes);
                 fmi3DeserializeFMUState(c, bytes.as_ptr(), len, &mut self.states[to]);
             }
             13 => {
@@ -266,10 +258,7 @@ impl Host {
                 }
             }
             14 => {
-                let count = match r.u8() % 8 {
-                    0 => (r.u8() % 40) as usize,
-                    _ => CONTINUOUS_STATE_COUNT,
-                };
+                let count = state_count(r, CONTINUOUS_STATE_COUNT);
                 let mut x = vec![0.0; count];
                 if fmi3GetContinuousStates(c, x.as_mut_ptr(), count) == fmi3Status::fmi3OK {
                     if let Some(v) = x.get_mut(r.u8() as usize % count.max(1)) {
@@ -280,10 +269,7 @@ impl Host {
                 fmi3SetContinuousStates(c, p, count);
             }
             15 => {
-                let count = match r.u8() % 8 {
-                    0 => (r.u8() % 40) as usize,
-                    _ => CONTINUOUS_STATE_COUNT,
-                };
+                let count = state_count(r, CONTINUOUS_STATE_COUNT);
                 let mut dx = vec![f64::NAN; count];
                 let p = if null {
                     ptr::null_mut()
@@ -343,7 +329,7 @@ impl Host {
 
     /// Frees every state (through any instance, making one if needed) and
     /// every instance.
-    unsafe fn finish(&mut self) {
+    unsafe fn free_all(&mut self) {
         if self.states.iter().any(|s| !s.is_null()) {
             let c = match self.c.iter().copied().find(|c| !c.is_null()) {
                 Some(c) => c,
@@ -377,21 +363,21 @@ impl Host {
     }
 }
 
+impl Host for Fmi3Host {
+    unsafe fn step(&mut self, r: &mut Reader) {
+        self.call(r)
+    }
+    unsafe fn finish(&mut self) {
+        self.free_all()
+    }
+}
+
 fuzz_target!(|data: &[u8]| {
-    let mut host = Host {
+    let mut host = Fmi3Host {
         c: [ptr::null_mut(); SLOTS],
         time: [0.0; SLOTS],
         states: [ptr::null_mut(); SLOTS],
         token: CString::new(activearm::GUID).unwrap(),
     };
-    let mut r = Reader(data);
-    let mut calls = 0;
-    // SAFETY: every pointer passed is valid or NULL, as the standard allows.
-    unsafe {
-        while !r.is_empty() && calls < 200 {
-            host.step(&mut r);
-            calls += 1;
-        }
-        host.finish();
-    }
+    drive(&mut host, data);
 });

@@ -108,3 +108,55 @@ pub fn callbacks(with_logger: bool) -> fmi2CallbackFunctions {
         componentEnvironment: std::ptr::null_mut::<c_void>(),
     }
 }
+
+/// A fuzzed host of one FMI version: `step` makes one call the input picks,
+/// `finish` frees every FMU state and instance it holds.
+pub trait Host {
+    /// # Safety
+    /// Calls the FMU's C API with the host's own (valid or NULL) pointers.
+    unsafe fn step(&mut self, r: &mut Reader);
+    /// # Safety
+    /// As `step`.
+    unsafe fn finish(&mut self);
+}
+
+/// Most calls one input makes.
+const CALLS: usize = 200;
+
+/// Runs the calls the input picks (at most [`CALLS`]), then frees all.
+pub fn drive(host: &mut impl Host, data: &[u8]) {
+    let mut r = Reader(data);
+    let mut calls = 0;
+    // SAFETY: every pointer the hosts pass is valid or NULL, as the
+    // standard allows.
+    unsafe {
+        while !r.is_empty() && calls < CALLS {
+            host.step(&mut r);
+            calls += 1;
+        }
+        host.finish();
+    }
+}
+
+/// Flips a few bytes of a serialized FMU state; returns the length to pass
+/// back (mostly the whole, sometimes truncated).
+pub fn corrupt(r: &mut Reader, bytes: &mut [u8]) -> usize {
+    for _ in 0..(r.u8() % 3) {
+        let at = r.u16() as usize % bytes.len().max(1);
+        if let Some(b) = bytes.get_mut(at) {
+            *b ^= r.u8();
+        }
+    }
+    match r.u8() % 8 {
+        0 => r.u16() as usize % (bytes.len() + 1),
+        _ => bytes.len(),
+    }
+}
+
+/// A continuous-state vector length: mostly the right one, sometimes any.
+pub fn state_count(r: &mut Reader, right: usize) -> usize {
+    match r.u8() % 8 {
+        0 => (r.u8() % 40) as usize,
+        _ => right,
+    }
+}
