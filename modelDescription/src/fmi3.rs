@@ -18,7 +18,8 @@ use quick_xml::Writer;
 use crate::activearm_info::activearm_info;
 use crate::units::{Unit, UNITS};
 use crate::xml::{
-    enumeration_types, origin, used_units, write_default_experiment, write_items, write_units, Xml,
+    enumeration_types, root_attributes, used_units, write_default_experiment, write_items,
+    write_units, Xml,
 };
 
 /// ActiveArm's FMI 3.0 `modelDescription.xml`.
@@ -57,24 +58,10 @@ fn variable<'a>(info: &'a ModelInfo, name: &str) -> &'a ScalarVariable {
 
 fn write_document(xml: &mut Xml, info: &ModelInfo) -> io::Result<()> {
     xml.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
-    let build = origin();
-    let version = build.version(info.version);
-    let generation_tool = build.generation_tool();
-    let date = build.date_time();
-    let mut attributes = vec![
-        ("fmiVersion", "3.0"),
-        ("modelName", info.model_name),
-        ("instantiationToken", info.guid),
-        ("description", info.description),
-        ("author", "ActiveArm developers"),
-        ("version", version.as_str()),
-        ("license", "MIT"),
-        ("generationTool", generation_tool.as_str()),
-    ];
-    if let Some(date) = &date {
-        attributes.push(("generationDateAndTime", date.as_str()));
-    }
-    attributes.push(("variableNamingConvention", "structured"));
+    let attributes = root_attributes(info, "3.0", "instantiationToken");
+    let attributes = attributes
+        .iter()
+        .map(|(name, value)| (*name, value.as_str()));
     xml.create_element("fmiModelDescription")
         .with_attributes(attributes)
         .write_inner_content(|xml| {

@@ -23,30 +23,41 @@ pub fn write_model_description(info: &ModelInfo) -> String {
     String::from_utf8(xml.into_inner()).expect("the XML writer produces UTF-8")
 }
 
+/// The root element's attributes that both FMI versions write alike, in
+/// order: `fmiVersion`, the name, the token (`token`: `guid` in 2.0,
+/// `instantiationToken` in 3.0), description, author, version, license,
+/// tool, date (omitted rather than false when the build has none) and the
+/// naming convention.
+pub(crate) fn root_attributes(
+    info: &ModelInfo,
+    fmi_version: &str,
+    token: &'static str,
+) -> Vec<(&'static str, String)> {
+    let build = origin();
+    let mut attributes = vec![
+        ("fmiVersion", fmi_version.to_string()),
+        ("modelName", info.model_name.to_string()),
+        (token, info.guid.to_string()),
+        ("description", info.description.to_string()),
+        ("author", "ActiveArm developers".to_string()),
+        ("version", build.version(info.version)),
+        ("license", "MIT".to_string()),
+        ("generationTool", build.generation_tool()),
+    ];
+    if let Some(date) = build.date_time() {
+        attributes.push(("generationDateAndTime", date));
+    }
+    attributes.push(("variableNamingConvention", "structured".to_string()));
+    attributes
+}
+
 fn write_document(xml: &mut Xml, info: &ModelInfo) -> io::Result<()> {
     xml.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
-    let build = origin();
-    let version = build.version(info.version);
-    let generation_tool = build.generation_tool();
-    let date = build.date_time();
-    let mut attributes = vec![
-        ("fmiVersion", "2.0"),
-        ("modelName", info.model_name),
-        ("guid", info.guid),
-        ("description", info.description),
-        ("author", "ActiveArm developers"),
-        ("version", version.as_str()),
-        ("license", "MIT"),
-        ("generationTool", generation_tool.as_str()),
-    ];
-    // Omitted rather than false when the build has no date.
-    if let Some(date) = &date {
-        attributes.push(("generationDateAndTime", date.as_str()));
-    }
-    attributes.extend([
-        ("variableNamingConvention", "structured"),
-        ("numberOfEventIndicators", "0"),
-    ]);
+    let mut attributes = root_attributes(info, "2.0", "guid");
+    attributes.push(("numberOfEventIndicators", "0".to_string()));
+    let attributes = attributes
+        .iter()
+        .map(|(name, value)| (*name, value.as_str()));
     xml.create_element("fmiModelDescription")
         .with_attributes(attributes)
         .write_inner_content(|xml| {
