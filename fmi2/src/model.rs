@@ -92,39 +92,55 @@ pub trait Model: Sized {
         values: &[f64],
     ) -> Result<Vec<String>, String>;
 
-    /// Reads Integer (and Enumeration) values.
+    /// Reads Integer (and Enumeration) values. By default the model has
+    /// none: any value reference is unknown.
     fn get_integer(
         &self,
         machine: MachineState,
         vr: &[fmi2ValueReference],
         values: &mut [i32],
-    ) -> Result<(), String>;
+    ) -> Result<(), String> {
+        let _ = (machine, values);
+        none_of("Integer", vr)
+    }
 
-    /// Sets Integer (and Enumeration) values all or none.
+    /// Sets Integer (and Enumeration) values all or none. By default the
+    /// model has none.
     fn set_integer(
         &mut self,
         machine: MachineState,
         experiment: &Experiment,
         vr: &[fmi2ValueReference],
         values: &[i32],
-    ) -> Result<Vec<String>, String>;
+    ) -> Result<Vec<String>, String> {
+        let _ = (machine, experiment, values);
+        none_of("Integer", vr).map(|()| Vec::new())
+    }
 
-    /// Reads Boolean values (fmi2True / fmi2False).
+    /// Reads Boolean values (fmi2True / fmi2False). By default the model
+    /// has none.
     fn get_boolean(
         &self,
         machine: MachineState,
         vr: &[fmi2ValueReference],
         values: &mut [fmi2Boolean],
-    ) -> Result<(), String>;
+    ) -> Result<(), String> {
+        let _ = (machine, values);
+        none_of("Boolean", vr)
+    }
 
-    /// Sets Boolean values all or none (any non-zero value is true, as in C).
+    /// Sets Boolean values all or none (any non-zero value is true, as in
+    /// C). By default the model has none.
     fn set_boolean(
         &mut self,
         machine: MachineState,
         experiment: &Experiment,
         vr: &[fmi2ValueReference],
         values: &[fmi2Boolean],
-    ) -> Result<Vec<String>, String>;
+    ) -> Result<Vec<String>, String> {
+        let _ = (machine, experiment, values);
+        none_of("Boolean", vr).map(|()| Vec::new())
+    }
 
     /// The model's part of an FMU state.
     fn snapshot(&self) -> Self::Snapshot;
@@ -212,6 +228,13 @@ const NO_MODEL_EXCHANGE: &str = "this model does not provide Model Exchange";
 /// the model does not declare: the same wording for every model.
 pub fn unknown_reference(kind: &str, vr: fmi2ValueReference) -> String {
     format!("unknown {kind} value reference {vr}")
+}
+
+/// For a model without variables of `kind`: fine for no value reference,
+/// else the first one is unknown.
+fn none_of(kind: &str, vr: &[fmi2ValueReference]) -> Result<(), String> {
+    vr.first()
+        .map_or(Ok(()), |&r| Err(unknown_reference(kind, r)))
 }
 
 /// Rejects setting parameter `name` (variability fixed) in `machine`: the
@@ -307,38 +330,6 @@ pub(crate) mod tests {
                 Some(r) => Err(format!("Real {r} cannot be set")),
             }
         }
-        fn get_integer(&self, _: MachineState, vr: &[u32], _: &mut [i32]) -> Result<(), String> {
-            vr.first().map_or(Ok(()), |r| {
-                Err(format!("unknown Integer value reference {r}"))
-            })
-        }
-        fn set_integer(
-            &mut self,
-            _: MachineState,
-            _: &Experiment,
-            vr: &[u32],
-            _: &[i32],
-        ) -> Result<Vec<String>, String> {
-            vr.first().map_or(Ok(Vec::new()), |r| {
-                Err(format!("unknown Integer value reference {r}"))
-            })
-        }
-        fn get_boolean(&self, _: MachineState, vr: &[u32], _: &mut [i32]) -> Result<(), String> {
-            vr.first().map_or(Ok(()), |r| {
-                Err(format!("unknown Boolean value reference {r}"))
-            })
-        }
-        fn set_boolean(
-            &mut self,
-            _: MachineState,
-            _: &Experiment,
-            vr: &[u32],
-            _: &[i32],
-        ) -> Result<Vec<String>, String> {
-            vr.first().map_or(Ok(Vec::new()), |r| {
-                Err(format!("unknown Boolean value reference {r}"))
-            })
-        }
         fn snapshot(&self) -> Option<f64> {
             self.time
         }
@@ -357,4 +348,33 @@ pub(crate) mod tests {
     }
 
     impl ModelExchange for Counter {}
+
+    #[test]
+    fn a_model_without_integers_or_booleans_refuses_their_references() {
+        // Counter writes none of the four: the trait's defaults answer.
+        let mut counter = Counter::default();
+        let (machine, experiment) = (MachineState::Instantiated, Experiment::default());
+        assert_eq!(counter.get_integer(machine, &[], &mut []), Ok(()));
+        assert_eq!(
+            counter.set_boolean(machine, &experiment, &[], &[]),
+            Ok(Vec::new())
+        );
+        let refused = |result: Result<(), String>| result.unwrap_err();
+        assert_eq!(
+            refused(counter.get_integer(machine, &[7], &mut [0])),
+            "unknown Integer value reference 7"
+        );
+        assert_eq!(
+            refused(counter.get_boolean(machine, &[3, 4], &mut [0, 0])),
+            "unknown Boolean value reference 3"
+        );
+        assert_eq!(
+            counter.set_integer(machine, &experiment, &[5], &[1]),
+            Err("unknown Integer value reference 5".to_string())
+        );
+        assert_eq!(
+            counter.set_boolean(machine, &experiment, &[9], &[1]),
+            Err("unknown Boolean value reference 9".to_string())
+        );
+    }
 }

@@ -41,7 +41,7 @@ mod tests {
     //! compiles, and a few calls behave.
     use std::path::Path;
 
-    use fmi2::types::{fmi2Boolean, fmi2Status};
+    use fmi2::types::fmi2Status;
     use fmi2::{Experiment, Logger, MachineState, Model, ModelExchange};
 
     use crate::types::fmi3Instance;
@@ -106,43 +106,6 @@ mod tests {
         ) -> Result<Vec<String>, String> {
             vr.first()
                 .map_or(Ok(Vec::new()), |r| Err(format!("Real {r} cannot be set")))
-        }
-        fn get_integer(&self, _: MachineState, vr: &[u32], _: &mut [i32]) -> Result<(), String> {
-            vr.first().map_or(Ok(()), |r| {
-                Err(format!("unknown Integer value reference {r}"))
-            })
-        }
-        fn set_integer(
-            &mut self,
-            _: MachineState,
-            _: &Experiment,
-            vr: &[u32],
-            _: &[i32],
-        ) -> Result<Vec<String>, String> {
-            vr.first().map_or(Ok(Vec::new()), |r| {
-                Err(format!("unknown Integer value reference {r}"))
-            })
-        }
-        fn get_boolean(
-            &self,
-            _: MachineState,
-            vr: &[u32],
-            _: &mut [fmi2Boolean],
-        ) -> Result<(), String> {
-            vr.first().map_or(Ok(()), |r| {
-                Err(format!("unknown Boolean value reference {r}"))
-            })
-        }
-        fn set_boolean(
-            &mut self,
-            _: MachineState,
-            _: &Experiment,
-            vr: &[u32],
-            _: &[fmi2Boolean],
-        ) -> Result<Vec<String>, String> {
-            vr.first().map_or(Ok(Vec::new()), |r| {
-                Err(format!("unknown Boolean value reference {r}"))
-            })
         }
         fn snapshot(&self) -> (Option<f64>, f64) {
             (self.time, self.x)
