@@ -311,9 +311,7 @@ impl<M: ModelExchange> Instance<M> {
 
     pub fn set_continuous_states(&mut self, x: &[f64]) -> Result<fmi2Status, String> {
         self.require_me(sm::SET_CONTINUOUS_STATES, Some(x.len()))?;
-        if let Some(k) = x.iter().position(|v| !v.is_finite()) {
-            return Err(format!("x[{k}] = {} is not finite", x[k]));
-        }
+        crate::model::check_finite_states("x", x)?;
         self.model.set_continuous_states(x)?;
         Ok(fmi2Status::fmi2OK)
     }

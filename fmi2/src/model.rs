@@ -250,6 +250,16 @@ pub fn check_parameter_settable(machine: MachineState, name: &str) -> Result<(),
     }
 }
 
+/// Refuses a continuous-state vector with a non-finite component, naming
+/// it by the calling function's `argument` (`x` in FMI 2.0,
+/// `continuousStates` in FMI 3.0): both layers check before the model sees it.
+pub fn check_finite_states(argument: &str, x: &[f64]) -> Result<(), String> {
+    match x.iter().position(|v| !v.is_finite()) {
+        Some(k) => Err(format!("{argument}[{k}] = {} is not finite", x[k])),
+        None => Ok(()),
+    }
+}
+
 /// The derivatives of `model` into `dx`, checked for its domain: `Ok(None)`
 /// when every rate is finite, `Ok(Some(message))` when one is not (the state
 /// is outside the model's domain: both layers return Discard with that

@@ -470,9 +470,7 @@ impl<M: ModelExchange> Instance3<M> {
 
     pub fn set_continuous_states(&mut self, x: &[f64]) -> Result<fmi3Status, String> {
         self.require_me(sm::SET_CONTINUOUS_STATES, Some(x.len()))?;
-        if let Some(k) = x.iter().position(|v| !v.is_finite()) {
-            return Err(format!("continuousStates[{k}] = {} is not finite", x[k]));
-        }
+        fmi2::model::check_finite_states("continuousStates", x)?;
         self.model.set_continuous_states(x)?;
         Ok(fmi3Status::fmi3OK)
     }
