@@ -159,6 +159,42 @@ fn human_mode_starts_at_rest() {
     starts_at_rest(ControllerMode::Human, true, 0.025);
 }
 
+/// Paper mode behind physiology (activation dynamics, 25 ms delay) holding
+/// the pronated forearm at elbow 2.2 rad with 2 kg and co-contraction 0.2:
+/// PT holds it at full activation, where the forearm PID's output is at its
+/// bound (+1). The settled integral keeps the output there, so the hold
+/// stays; restarted from 0 (as the settling did before), the output fell
+/// to 0 once the delay had passed and the forearm dropped 0.5 rad.
+#[test]
+fn paper_mode_holds_a_start_that_takes_a_pid_output_to_its_bound() {
+    let mut p = Parameters::default();
+    p.controller_mode = ControllerMode::Paper;
+    p.activation_dynamics_enabled = true;
+    p.neural_delay = 0.025;
+    p.elbow_angle_start = 2.2;
+    p.forearm_angle_start = 1.0;
+    p.hand_payload_mass = 2.0;
+    let inputs = Inputs {
+        cocontraction: 0.2,
+        ..Inputs::holding(2.2, 1.0)
+    };
+    let mut arm = Arm::initialized(p, inputs, 0.0).expect("valid set-up");
+    assert_eq!(
+        arm.outputs().controller_forearm_output,
+        1.0,
+        "the hold takes the forearm output to its bound"
+    );
+    let mut forearm_drift: f64 = 0.0;
+    for _ in 0..1000 {
+        arm.advance(1e-3).expect("finite step");
+        forearm_drift = forearm_drift.max((arm.outputs().forearm_angle - 1.0).abs());
+    }
+    assert!(
+        forearm_drift <= 0.01,
+        "the forearm moved {forearm_drift:.3e} rad from its start"
+    );
+}
+
 // ------------------------------------------------------------------ latency
 
 /// Activation outputs of the default (human) configuration at elbow 90°

@@ -966,7 +966,7 @@ pub const VALIDATION: Validation = Validation {
          0.2 rad (0.72-1.19 s from other starts and payloads), pronation deviating 0.60 rad.",
         "Stability grid: human mode misses 3 postures at 50 ms delay (elbow 2.2 rad, \
          pronation +1 rad: PT holding beyond its reserve); the paper's \
-         controller behind physiology holds 452/456/450 (literal) and 467/469/459 (with its \
+         controller behind physiology holds 475/478/471 (literal) and 484/485/482 (with its \
          additions) of 486 at 15/25/50 ms. Every posture not held is warned about.",
         "5th percentile female: 329/333 in sample, 129/131 out of sample. Missed: relaxed \
          stiffness 8.0 N.m/rad (target 10-100) and its decay; pronation held within \

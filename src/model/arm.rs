@@ -690,8 +690,18 @@ impl Arm {
             ControllerMode::Human => (0.0, 0.0),
         };
         let (elbow_gains, forearm_gains) = self.feedback_gains();
+        // In paper mode also where the hold takes an output to its bound
+        // (±1): the integral then keeps the output there, as a PID that had
+        // held the load would, rather than restarting it from 0 (which let
+        // a hold at the bound collapse once the delay had passed). Human
+        // mode's feedback acts on the internal model's angle, which does not
+        // hold the start posture where the voluntary command bends at its
+        // soft limit (there `settle` is not a fixed point): an integral
+        // wound up to the bound would then drag the arm after the model for
+        // seconds, so there it starts from 0.
+        let bound_held = !human;
         let integral = |output: f64, kp: f64, ki: f64, error: f64| {
-            if ki > 0.0 && output.abs() < 1.0 {
+            if ki > 0.0 && (bound_held || output.abs() < 1.0) {
                 (output - kp * error) / ki
             } else {
                 0.0

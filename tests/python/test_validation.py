@@ -212,18 +212,12 @@ def quick_grid(fmu_path):
     return stability.run_grid(fmu_path, quick=True, jobs=1)
 
 
-# Quick-grid postures the paper modes are known not to hold since the muscles
-# follow MoBL's passive curves and the shoulder (issue 11); issue 10 is open
+# Quick-grid postures the paper modes are known not to hold; issue 10 is open
 # for them. Each is warned about at initialization (the next test). Keys:
 # (elbow, pronation, shoulder flexion, payload, co-contraction), any delay.
 PAPER_KNOWN_MISSES = {
-    # The stretched TRIlong's passive extension and the added co-contraction
-    # saturate the flexors.
-    (2.2, 1.0, 1.5707963267948966, 2.0, 0.5),
-    # At 50 ms: PT holding a pronated forearm with 1 kg and co-contraction.
-    (1.4, 1.0, 0.0, 1.0, 0.5),
     # Paper + additions at 15 ms, since the paths follow MoBL's whole grid:
-    # nearly straight and supinated 1 rad, the plain PID's pronation loop
+    # nearly straight and supinated 1 rad, the PID's pronation loop
     # oscillates (p-p 0.02 rad), warned as decaying too slowly.
     (0.2, -1.0, 0.0, 0.0, 0.0),
 }
@@ -246,24 +240,23 @@ def test_stability_grid_quick_every_mode_holds(quick_grid, mode):
     """Every mode with physiological settings holds the quick subset of the
     posture grid (corners, centre and the hardest region: pronation +1 rad
     with payload and co-contraction) at 15, 25 and 50 ms delay:
-    peak-to-peak ≤ 0.005 rad after 1.5 s; the paper modes all but their
-    known misses (human mode: every posture)."""
+    peak-to-peak ≤ 0.005 rad after 1.5 s; paper + additions all but its
+    known misses (human mode and the literal paper mode: every posture)."""
     spec, done = quick_grid
     assert {c.mode for c in done} >= {DEFAULT, "paper", "paper_additions"}
-    exempt = PAPER_KNOWN_MISSES if mode != DEFAULT else set()
+    exempt = PAPER_KNOWN_MISSES if mode == "paper_additions" else set()
     bad = not_held(done, mode, lambda key: key not in exempt)
     assert not bad, "postures not held:\n" + "\n".join(bad)
 
 
 @pytest.mark.xfail(strict=True, reason="known miss (issue 10 open): the paper's PID behind "
-                   "physiology does not hold PAPER_KNOWN_MISSES (p-p up to 0.09 rad at 50 ms; "
-                   "warned at initialization)")
-@pytest.mark.parametrize("mode", ["paper", "paper_additions"])
-def test_stability_grid_quick_paper_known_misses(quick_grid, mode):
-    """The quick-grid postures the paper modes are known not to hold."""
+                   "physiology does not hold PAPER_KNOWN_MISSES (p-p 0.02 rad at 15 ms; warned "
+                   "at initialization)")
+def test_stability_grid_quick_paper_known_misses(quick_grid):
+    """The quick-grid postures paper + additions is known not to hold."""
     spec, done = quick_grid
     assert any(posture_key(c) in PAPER_KNOWN_MISSES for c in done)
-    bad = not_held(done, mode, lambda key: key in PAPER_KNOWN_MISSES)
+    bad = not_held(done, "paper_additions", lambda key: key in PAPER_KNOWN_MISSES)
     assert not bad, "postures not held:\n" + "\n".join(bad)
 
 
