@@ -81,3 +81,40 @@ fn an_input_change_between_grid_points_keeps_the_order() {
     // between grid points too: the step ends there.
     assert_converges(0.1001, 1e-3);
 }
+
+/// Both angles every 1 ms of the first `duration` s of the two-DOF tracking
+/// scenario (scenarios/5_two_dof_tracking.toml: elbow 1 − 0.6·cos(πt),
+/// pronation 0.6·sin(0.8πt), targets set every 1 ms as a host would) in
+/// the default configuration, with internal steps of `step`.
+fn two_dof_tracking(step: f64, duration: f64) -> Vec<(f64, f64)> {
+    let mut p = Parameters::default();
+    p.solver_step_size = step;
+    p.elbow_angle_start = 0.4;
+    let mut arm = Arm::initialized(p, Inputs::holding(0.4, 0.0), 0.0).unwrap();
+    let mut angles = Vec::new();
+    let pi = std::f64::consts::PI;
+    for k in 0..(duration * 1e3).round() as usize {
+        let t = k as f64 * 1e-3;
+        let targets = Inputs::holding(1.0 - 0.6 * (pi * t).cos(), 0.6 * (0.8 * pi * t).sin());
+        arm.set_inputs(targets).unwrap();
+        arm.advance(1e-3).unwrap();
+        let outputs = arm.outputs();
+        angles.push((outputs.elbow_angle, outputs.forearm_angle));
+    }
+    angles
+}
+
+#[test]
+fn a_smooth_two_dof_tracking_is_accurate_at_the_default_step() {
+    // Human mode's internal model brings its active states to the servo's
+    // in `human.activation_tracking_time`, a mode at −1/T: at T = 0.4 ms
+    // the default 0.5 ms step resolved it poorly and the pronation was
+    // 1.1e-4 rad off a finer run here (0.3-0.45 s, as the target's
+    // pronation speed falls from its start); at 0.8 ms it is 2.0e-6.
+    let h = Parameters::default().solver_step_size;
+    let duration = 0.6;
+    let reference = two_dof_tracking(h / 32.0, duration);
+    let error = largest_difference(&two_dof_tracking(h, duration), &reference);
+    eprintln!("two-DOF tracking: {error:.2e} rad off h/32");
+    assert!(error < 1e-5, "two-DOF tracking: {error:.2e} rad off h/32");
+}

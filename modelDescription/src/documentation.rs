@@ -937,12 +937,13 @@ pub const VALIDATION: Validation = Validation {
         "Full report: human mode meets 201/201 targets in sample and 71/71 out of sample \
          (eleven conditions added after the tuning, run before the model saw them).",
         "Fast elbow flexion and back (the paper's experiment, 1.6 rad): 0.674-0.676 s in \
-         sample, 0.674 s out of sample (volunteers 0.5-0.7 s); peak biceps excitation \
+         sample, 0.674-0.675 s out of sample (volunteers 0.5-0.7 s); peak biceps excitation \
          0.900 (the voluntary command's soft limit, reached in every condition) and \
-         triceps at most 0.078 (volunteers' EMG 0.87 and 0.08).",
-        "Steps overshoot at most 0.041 rad with steady-state error at most 2e-7 rad; drops \
+         triceps at most 0.077 (volunteers' EMG 0.87 and 0.08); pronation held within \
+         0.049 rad (limit 0.05, the closest margin).",
+        "Steps overshoot at most 0.042 rad with steady-state error at most 2e-7 rad; drops \
          are back within 0.02 rad after at most 0.94 s; sine tracking 0.078 rad RMS \
-         (target 0.08, the closest margin).",
+         (target 0.08).",
         "Relaxed stiffness at 90 deg: 14.5-20.6 N.m/rad 150 ms after a 1 N.m step (target \
          10-100 N.m/rad), 3.3 times stiffer with co-contraction 0.3.",
         "1 g braking: the elbow is back within 1.63 s relaxed and 0.51 s braced; in the \
@@ -953,8 +954,9 @@ pub const VALIDATION: Validation = Validation {
         "Stability: human mode holds 486, 486 and 483 of 486 postures (elbow, pronation, \
          shoulder, payload, co-contraction) at 15, 25 and 50 ms delay; every posture not \
          held in any mode is warned about at initialization.",
-        "Solver: at the default step the fast flexion is within 4.7e-6 rad (elbow) and \
-         2.1e-6 rad (pronation) of a 100 times finer step.",
+        "Solver: at the default step every human-mode validation scenario is within 1e-5 \
+         rad of a 100 times finer step on both angles (the fast flexion 2.9e-6 rad at the \
+         elbow and 5.2e-6 rad in pronation).",
     ],
     missed: &[
         "Paper mode, literal (the paper's plain PID; gains tuned by the paper's method, \
@@ -972,8 +974,8 @@ pub const VALIDATION: Validation = Validation {
          stiffness 8.0 N.m/rad (target 10-100) and its decay; pronation held within \
          0.051 rad in the fast flexion with 0.5 kg from 0.05 rad (limit 0.05); the \
          1 kg drop with 0.5 kg at shoulder 0.5 rad recovers in 1.21 s (limit 1 s).",
-        "Solver accuracy of 1e-5 rad against a 100 times finer step: met in 30 of 40 \
-         (scenario, mode) runs; worst human mode 1.1e-4 rad (pronation, two-DOF tracking); \
+        "Solver accuracy of 1e-5 rad against a 100 times finer step: met in 32 of 40 \
+         (scenario, mode) runs, all ten of human mode; \
          the paper modes run at the default 0.5 ms step, which their stiff PID needs \
          0.125-0.25 ms for.",
         "Speed: at 1e-5 rad on both angles the default is 5.18 times faster than the \

@@ -150,16 +150,15 @@ impl Default for Parameters {
             controller_adapt_gains: true,
             controller_check_vehicle_loads: true,
             human_max_excitation: 0.9,
-            // 0.4 ms (10 ms before the servo planned with its own asked
-            // acceleration): the servo's prediction with the model's current
-            // acceleration made the active states settle within
-            // T/(1 + k_v·t + k_v·k_p·t²/2), 0.2 ms for the forearm, 1.4 ms
-            // for the elbow, through a loop near −4500 1/s. Planned directly,
-            // the lag is T itself, and its mode −1/T = −2500 1/s stays within
-            // the muscles' own damping at full activation (−2000 1/s) for a
-            // 0.5 ms step; 2 ms left the pronation held in the fast flexion
-            // with 0.5 kg at 0.07 rad (limit 0.05; in sample).
-            human_activation_tracking_time: 0.0004,
+            // 0.8 ms (0.4 ms before, 10 ms before the servo planned with
+            // its own asked acceleration): planned directly, the active
+            // states' lag is T itself, a mode at −1/T. At 0.4 ms (−2500 1/s)
+            // the default 0.5 ms RK4 step resolved it poorly (h/T = 1.25):
+            // the two-DOF tracking was 1.1e-4 rad off a 100× finer step. At
+            // 0.8 ms it is within 2e-6 rad, and the pronation held in the
+            // in-sample fast flexions with 0.5 kg is 0.046 rad (0.044 at
+            // 0.4 ms; 0.07 at 2 ms; limit 0.05).
+            human_activation_tracking_time: 0.0008,
             // Human-mode servo: model assumptions, tuned by hand on the
             // conditions the scenario files mark in sample for human mode
             // (the prediction time on the steps with 0.5 kg and shoulder
