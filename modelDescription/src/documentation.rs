@@ -970,9 +970,8 @@ pub const VALIDATION: Validation = Validation {
          pronation +1 rad: PT holding beyond its reserve); the paper's \
          controller behind physiology holds 475/478/471 (literal) and 484/485/482 (with its \
          additions) of 486 at 15/25/50 ms. Every posture not held is warned about.",
-        "5th percentile female: 329/333 in sample, 129/131 out of sample. Missed: relaxed \
-         stiffness 8.0 N.m/rad (target 10-100) and its decay; pronation held within \
-         0.051 rad in the fast flexion with 0.5 kg from 0.05 rad (limit 0.05); the \
+        "5th percentile female: 330/333 in sample, 129/131 out of sample. Missed: relaxed \
+         stiffness 8.0 N.m/rad (target 10-100) and its decay; the \
          1 kg drop with 0.5 kg at shoulder 0.5 rad recovers in 1.21 s (limit 1 s).",
         "Solver accuracy of 1e-5 rad against a 100 times finer step: met in 32 of 40 \
          (scenario, mode) runs, all ten of human mode; \
