@@ -977,10 +977,11 @@ pub const VALIDATION: Validation = Validation {
          (scenario, mode) runs, all ten of human mode; \
          the paper modes run at the default 0.5 ms step, which their stiff PID needs \
          0.125-0.25 ms for.",
-        "Speed: at 1e-5 rad on both angles the default is 5.18 times faster than the \
-         equivalent MuJoCo model (with joint friction) in an interleaved run, 4.73 times in \
-         one full benchmark run on a noisier machine: the 5 times asked hold with little \
-         margin, not in every run; only 3.04 times faster than the cheaper frictionless one.",
+        "Speed: at 1e-5 rad on both angles the default is about 5.4 times faster than the \
+         equivalent MuJoCo model (with joint friction) in quiet interleaved runs (4.8 times \
+         in one taken while the machine was slow): the 5 times asked hold with little \
+         margin, not in every run; only about 3.3 times faster than the cheaper \
+         frictionless one.",
         "Population studies: the overhead against the FMU's own compute is 10-11 % with 1 \
          worker and 21-23 % with 2 (aim at most 10 %); 2 workers scale 1.57-1.80 times (aim \
          1.8, met in one run of two).",
