@@ -159,12 +159,13 @@ fn human_mode_starts_at_rest() {
     starts_at_rest(ControllerMode::Human, true, 0.025);
 }
 
-/// Paper mode behind physiology (activation dynamics, 25 ms delay) holding
-/// the pronated forearm at elbow 2.2 rad with 2 kg and co-contraction 0.2:
-/// PT holds it at full activation, where the forearm PID's output is at its
-/// bound (+1). The settled integral keeps the output there, so the hold
-/// stays; restarted from 0 (as the settling did before), the output fell
-/// to 0 once the delay had passed and the forearm dropped 0.5 rad.
+/// Paper mode behind physiology (activation dynamics, 25 ms delay) at the
+/// pronated forearm, elbow 2.2 rad, 2 kg and co-contraction 0.2: the hold
+/// takes PT to full activation and the forearm PID's output to its bound
+/// (+1). The settled integral keeps the output there, so the forearm stays
+/// within 0.01 rad of its start. Restarted from 0 (as the settling did
+/// before), the output was 0 from the start, the muscles got that once the
+/// delay had passed, and the forearm dropped 0.5 rad.
 #[test]
 fn paper_mode_holds_a_start_that_takes_a_pid_output_to_its_bound() {
     let mut p = Parameters::default();
@@ -179,10 +180,10 @@ fn paper_mode_holds_a_start_that_takes_a_pid_output_to_its_bound() {
         ..Inputs::holding(2.2, 1.0)
     };
     let mut arm = Arm::initialized(p, inputs, 0.0).expect("valid set-up");
-    assert_eq!(
-        arm.outputs().controller_forearm_output,
-        1.0,
-        "the hold takes the forearm output to its bound"
+    let output = arm.outputs().controller_forearm_output;
+    assert!(
+        output >= 1.0 - 1e-12,
+        "the settled forearm output is {output}, not at its bound (+1) where the hold takes it"
     );
     let mut forearm_drift: f64 = 0.0;
     for _ in 0..1000 {

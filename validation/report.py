@@ -430,11 +430,12 @@ def convergence_section(out):
             "Each scenario's first condition in each of its modes, at the mode's "
             "`solver.step_size` and at a step 100× finer (`.venv/bin/python -m "
             "validation.convergence`); the largest difference of each angle over the run. "
-            "Where the target is missed the error still falls at about third order with the "
-            "step (two-DOF tracking, human mode: pronation 1.3e-3, 1.3e-4, 1.6e-5, 2.1e-6 rad "
-            "at 1, 1/2, 1/4, 1/8 of the step): the error constant is large where human mode's "
-            "internal model, whose fastest mode is near −5000 1/s (hλ ≈ −1.3 at the default "
-            "step: stable, not accurate), is driven hard.", "",
+            "Where the target is missed (the paper modes) the error falls about 19× from "
+            "0.5 to 0.25 ms (paper + additions, elbow hold during pronation: 2.6e-4 and "
+            "1.4e-5 rad), as RK4's fourth order does: the stiff PID and the muscles' "
+            "force-velocity damping without activation dynamics are fast modes the default "
+            "step resolves poorly. Human mode's activation tracking, such a mode at 0.4 ms, "
+            "is 0.8 ms since it was found here.", "",
             path.read_text().rstrip(), ""]
 
 

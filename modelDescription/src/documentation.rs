@@ -954,7 +954,8 @@ pub const VALIDATION: Validation = Validation {
         "Stability: human mode holds 486, 486 and 483 of 486 postures (elbow, pronation, \
          shoulder, payload, co-contraction) at 15, 25 and 50 ms delay; every posture not \
          held in any mode is warned about at initialization.",
-        "Solver: at the default step every human-mode validation scenario is within 1e-5 \
+        "Solver: at the default step the first condition of every human-mode validation \
+         scenario is within 1e-5 \
          rad of a 100 times finer step on both angles (the fast flexion 2.9e-6 rad at the \
          elbow and 5.2e-6 rad in pronation).",
     ],
@@ -1011,23 +1012,24 @@ const LIMITATIONS: &[&str] = &[
      mode's internal model knows the upper arm's posture but not the inertial loads of its \
      motion or of the vehicle, which feedback meets.",
     "Initialization warns about postures whose loop grows or decays slowly (for example \
-     123-174 of the 486 grid postures in human mode, mostly under a 1 g push); results of \
+     125-178 of the 486 grid postures in human mode, mostly under a 1 g push); results of \
      such runs need care.",
     "Body size scales de Leva's male geometrically (lengths with stature, masses and \
      strength with body mass); the female keeps male segment fractions, and the passive \
      joint properties and controller gains do not scale with size. The 5th percentile \
-     female misses 5 of 333 targets in sample and 2 of 131 out of sample (see Validation \
+     female misses 3 of 333 targets in sample and 2 of 131 out of sample (see Validation \
      summary).",
     "The elbow range stops at 130 deg (MoBL-ARMS's data), short of the about 140 deg of \
      active flexion.",
     "Passive joint damping is MoBL-ARMS's; friction and the end stops are assumptions, \
      and the relaxed forearm's swing is not compared with measured data.",
-    "Paper mode does not reproduce the paper's figures literally (see Validation summary); \
-     the paper's controller behind physiological delays is warned about at most \
-     postures.",
-    "Accuracy: the default step misses 1e-5 rad in 9 of 40 validation runs, where human \
-     mode's internal model (its fastest mode near -5000 1/s) is driven hard; a finer \
-     solver.step_size reduces it. Coarse steps are sub-stepped automatically.",
+    "Paper mode, literal, reproduces the paper's movement but not its saturated biceps \
+     (see Validation summary); the paper's controller behind physiological delays is \
+     warned about at most postures.",
+    "Accuracy: the default step misses 1e-5 rad in 8 of 40 validation runs, all in the \
+     paper modes, whose stiff PID and muscle damping without activation dynamics need \
+     0.125-0.25 ms; a finer solver.step_size reduces it. Coarse steps are sub-stepped \
+     automatically.",
     "Bracing is the input cocontraction, a level the host sets: the model does not decide \
      when or how strongly an occupant braces.",
     "The FMU runs only on the platforms of its binaries folder.",

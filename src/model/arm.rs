@@ -694,11 +694,16 @@ impl Arm {
         // (±1): the integral then keeps the output there, as a PID that had
         // held the load would, rather than restarting it from 0 (which let
         // a hold at the bound collapse once the delay had passed). Human
-        // mode's feedback acts on the internal model's angle, which does not
-        // hold the start posture where the voluntary command bends at its
-        // soft limit (there `settle` is not a fixed point): an integral
-        // wound up to the bound would then drag the arm after the model for
-        // seconds, so there it starts from 0.
+        // mode keeps the restart from 0, a choice made on the stability
+        // grid (486/486/483 postures held, against 485/485/484 with the
+        // bound kept): its feedback acts on the internal model's angle,
+        // which does not hold the start posture where the voluntary command
+        // bends at its soft limit (there `settle` is not a fixed point), and
+        // an integral wound up to the bound dragged the arm after the model
+        // for seconds. Elsewhere a human-mode hold at the bound still
+        // restarts from 0. The analysis at initialization then linearises
+        // a paper-mode output exactly at its clamp, where the central
+        // differences see half its gain.
         let bound_held = !human;
         let integral = |output: f64, kp: f64, ki: f64, error: f64| {
             if ki > 0.0 && (bound_held || output.abs() < 1.0) {

@@ -155,9 +155,10 @@ impl Default for Parameters {
             // states' lag is T itself, a mode at −1/T. At 0.4 ms (−2500 1/s)
             // the default 0.5 ms RK4 step resolved it poorly (h/T = 1.25):
             // the two-DOF tracking was 1.1e-4 rad off a 100× finer step. At
-            // 0.8 ms it is within 2e-6 rad, and the pronation held in the
-            // in-sample fast flexions with 0.5 kg is 0.046 rad (0.044 at
-            // 0.4 ms; 0.07 at 2 ms; limit 0.05).
+            // 0.8 ms (−1250 1/s) it is within 2e-6 rad; the price is the
+            // pronation held in the fast flexions with 0.5 kg: 0.049 rad in
+            // sample (0.045 at 0.4 ms; 0.07 at 2 ms; limit 0.05), 0.046
+            // out of sample (0.042).
             human_activation_tracking_time: 0.0008,
             // Human-mode servo: model assumptions, tuned by hand on the
             // conditions the scenario files mark in sample for human mode

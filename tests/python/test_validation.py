@@ -213,8 +213,12 @@ def quick_grid(fmu_path):
 
 
 # Quick-grid postures the paper modes are known not to hold; issue 10 is open
-# for them. Each is warned about at initialization (the next test). Keys:
-# (elbow, pronation, shoulder flexion, payload, co-contraction), any delay.
+# for them. Each is warned about at initialization (see
+# test_stability_grid_quick_no_silent_limit_cycle). Keys: (elbow, pronation,
+# shoulder flexion, payload, co-contraction), any delay. (2.2, 1.0, π/2, 2.0,
+# 0.5) left this set when the settling kept PID outputs at their bound: it is
+# held by the peak-to-peak measure, but the forearm settles about 0.06 rad
+# below its start (co-contraction on every muscle leaves PT short).
 PAPER_KNOWN_MISSES = {
     # Paper + additions at 15 ms, since the paths follow MoBL's whole grid:
     # nearly straight and supinated 1 rad, the PID's pronation loop
