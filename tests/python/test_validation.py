@@ -212,9 +212,9 @@ def quick_grid(fmu_path):
     return stability.run_grid(fmu_path, quick=True, jobs=1)
 
 
-# Quick-grid postures the paper modes are known not to hold; issue 10 is open
-# for them. Each is warned about at initialization (see
-# test_stability_grid_quick_no_silent_limit_cycle). Keys: (elbow, pronation,
+# Quick-grid postures paper + additions is known not to hold (the literal mode
+# holds them all); issue 10 is open for them. Each is warned about at
+# initialization (see test_stability_grid_quick_no_silent_limit_cycle). Keys: (elbow, pronation,
 # shoulder flexion, payload, co-contraction), any delay. (2.2, 1.0, π/2, 2.0,
 # 0.5) left this set when the settling kept PID outputs at their bound: it is
 # held by the peak-to-peak measure, but the forearm settles about 0.06 rad
