@@ -3,6 +3,9 @@
 //! rest and how its swing decays, beside MoBL-ARMS 4.1's passive
 //! equilibrium (data/mobl_passive_elbow.csv, shoulder 0, with this model's
 //! own forearm + hand gravity moment) and MoBL's passive BIClong force.
+//! Then the elbow pendulum test of Son et al. (1993): the relaxed forearm
+//! dropped from full extension with gravity across the upper arm, its first
+//! two peak angular velocities beside the 40 healthy subjects' (data/anatomy.md).
 //! `cargo run --release --example relaxed_forearm`.
 
 use activearm::model::{Arm, Inputs, MuscleId, Parameters, GRAVITY};
@@ -103,4 +106,62 @@ fn main() {
             out.force[MuscleId::BIClong as usize]
         );
     }
+    pendulum_test();
+}
+
+/// Son et al. 1993 (data/anatomy.md), 40 healthy subjects: mean and SD of
+/// the first and second peak angular velocities (rad/s).
+const MEASURED_PEAKS: [(f64, f64); 2] = [(6.19, 1.34), (5.17, 1.03)];
+
+/// The elbow pendulum test: the subject prone, the upper arm on the table,
+/// the relaxed forearm released from horizontal (full extension) to swing
+/// down under gravity. Here the upper arm hangs and an upper-arm
+/// acceleration turns the effective gravity forward, across the upper arm
+/// in the elbow's plane, as in the prone test (the shoulder posture of the
+/// biarticular muscles differs: hanging here, abducted there).
+fn pendulum_test() {
+    let mut p = Parameters::relaxed(0.0);
+    p.elbow_angle_start = 0.0;
+    let inputs = Inputs {
+        // Effective gravity g·x̂: g·(−ẑ) minus this acceleration.
+        shoulder_acceleration: [-GRAVITY, 0.0, -GRAVITY],
+        ..Inputs::holding(0.0, 0.0)
+    };
+    let mut arm = Arm::initialized(p, inputs, 0.0).unwrap();
+    let mut velocities = Vec::new();
+    let mut largest_angle: f64 = 0.0;
+    for _ in 0..(4.0 / STEP) as usize {
+        arm.advance(STEP).unwrap();
+        velocities.push(arm.outputs().elbow_velocity);
+        largest_angle = largest_angle.max(arm.outputs().elbow_angle);
+    }
+    let peaks = velocity_peaks(&velocities);
+    println!(
+        "elbow pendulum test (Son et al. 1993: prone, relaxed forearm dropped from full extension):"
+    );
+    for (k, (mean, sd)) in MEASURED_PEAKS.iter().enumerate() {
+        let model = peaks.get(k).copied().unwrap_or(f64::NAN);
+        println!(
+            "  peak angular velocity {}: {model:.2} rad/s (40 healthy subjects {mean:.2} ± {sd:.2}: \
+             {:+.1} SD)",
+            k + 1,
+            (model - mean) / sd
+        );
+    }
+    println!(
+        "  ratio of the second to the first: {:.2} (the subjects' means: {:.2})",
+        peaks[1] / peaks[0],
+        MEASURED_PEAKS[1].0 / MEASURED_PEAKS[0].0
+    );
+    println!("  first swing reaches {largest_angle:.3} rad");
+}
+
+/// The magnitudes of the successive extrema of the angular velocity (one
+/// per half-swing), from the first.
+fn velocity_peaks(velocities: &[f64]) -> Vec<f64> {
+    velocities
+        .windows(3)
+        .filter(|w| (w[1] - w[0]) * (w[2] - w[1]) < 0.0 && w[1].abs() > 0.05)
+        .map(|w| w[1].abs())
+        .collect()
 }

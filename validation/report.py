@@ -368,10 +368,21 @@ def relaxed_forearm_section(out):
             "lightly damped (amplitude ratio per period about 0.5, i.e. a damping ratio "
             "near 0.1, period near 0.9 s, four visible oscillations), the behaviour of "
             "pendulum tests of relaxed limbs (e.g. the elbow pendulum test of Lin et al., "
-            "J. Med. Biol. Eng. 21, 2001, modelled as a linear spring and damper). No "
-            "measured elbow swing is in data/ to set the decay against: the joint's "
-            "damping (0.1 N·m·s/rad, MoBL) and friction (0.02 N·m, assumed) are not fitted "
-            "to one, and that comparison is not done.", ""]
+            "J. Med. Biol. Eng. 21, 2001, modelled as a linear spring and damper).", "",
+            "**Against measured swings (out of sample: nothing was fitted to them).** The "
+            "pendulum test printed last follows Son et al. 1993 (data/anatomy.md: 40 healthy "
+            "subjects prone, the relaxed forearm dropped from horizontal; first and second "
+            "peak angular velocities 6.19 ± 1.34 and 5.17 ± 1.03 rad/s). The model drops "
+            "from full extension with the effective gravity turned across the upper arm "
+            "(the abstract gives no release angle; the biarticular muscles see a hanging "
+            "shoulder, not an abducted one). It swings faster than the subjects (first peak "
+            "about 1.6 SD above their mean, second about 1.1 SD) and loses a little more "
+            "per half-swing (ratio 0.75 against 0.84 of the means): the relaxed human arm "
+            "resists the drop more and dissipates less per swing than the model's joint "
+            "damping (0.1 N·m·s/rad, MoBL) and friction (0.02 N·m, assumed) do; without "
+            "them the model swings undamped at 9.6 rad/s, as its passive muscle elements "
+            "store and return energy. A test holds both peaks within 2 SD of the subjects' "
+            "means. Neither damping nor friction is fitted to these data.", ""]
 
 
 #: The body.preset items run by --body-presets: (value, label).

@@ -989,8 +989,10 @@ pub const VALIDATION: Validation = Validation {
         "OMSimulator: the braking SSP's annotation for it is checked against its sources, not \
          run (it was not installable where this was written).",
         "Relaxed forearm: it comes to rest 0.039 rad below the angle where MoBL's passive \
-         moment carries it; no measured pendulum decay is available to compare its swing \
-         with.",
+         moment carries it. In the elbow pendulum test of Son et al. 1993 (40 healthy \
+         subjects) it swings faster: peak angular velocities 8.38 and 6.29 rad/s against \
+         6.19 +- 1.34 and 5.17 +- 1.03 (+1.6 and +1.1 SD; release angle assumed, as the \
+         source gives none).",
     ],
     full_report: "The full report, every metric in and out of sample for each mode and body \
                   size with plots: bash scripts/report.sh (writes results/report/report.md). \
@@ -1022,7 +1024,8 @@ const LIMITATIONS: &[&str] = &[
     "The elbow range stops at 130 deg (MoBL-ARMS's data), short of the about 140 deg of \
      active flexion.",
     "Passive joint damping is MoBL-ARMS's; friction and the end stops are assumptions, \
-     and the relaxed forearm's swing is not compared with measured data.",
+     not fitted to the measured relaxed swings (the pendulum test, where the model swings \
+     1.1-1.6 SD faster than healthy subjects).",
     "Paper mode, literal, reproduces the paper's movement but not its saturated biceps \
      (see Validation summary); the paper's controller behind physiological delays is \
      warned about at most postures.",
