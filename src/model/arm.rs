@@ -331,7 +331,7 @@ impl Arm {
     /// An arm at its start posture at `start_time`, at rest: the controller's
     /// states (integrators, filters, activations, internal model, delay line)
     /// are those of the static equilibrium of that posture under the start
-    /// inputs (see [`Arm::settle`]).
+    /// inputs (see `Arm::settle`).
     pub fn new(parameters: Parameters, inputs: Inputs, start_time: f64) -> Result<Arm, SetupError> {
         parameters.validate()?;
         inputs.validate()?;

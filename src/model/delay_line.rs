@@ -29,6 +29,7 @@ use std::collections::VecDeque;
 use serde::{Deserialize, Serialize};
 
 use super::muscle::MUSCLE_COUNT;
+use super::smooth::smoothstep;
 
 /// What the controller sends at one instant and the delay line carries: the
 /// muscles' excitations, and (human mode) the internal model's angles, which
@@ -302,7 +303,7 @@ impl DelayLine {
     /// The command sent `delay` seconds before `time`, seen from the right
     /// (at a jump: the value after it): what a step starting at `time`
     /// uses. Between records the smooth interpolation of
-    /// [`DelayLine::interpolate`]; before the first record the first, after
+    /// `DelayLine::interpolate`; before the first record the first, after
     /// the last the last.
     pub fn at(&self, time: f64, delay: f64) -> Command {
         let query = time - delay;
@@ -354,7 +355,7 @@ impl DelayLine {
         let width = r1.time - r0.time;
         let x = ((query - r0.time) / width).clamp(0.0, 1.0);
         // Hermite basis: the share of the rise, and the slopes' terms.
-        let rise = x * x * (3.0 - 2.0 * x);
+        let rise = smoothstep(x);
         let start_slope_term = width * x * (1.0 - x) * (1.0 - x);
         let end_slope_term = width * x * x * (x - 1.0);
         let (v0, v1) = (r0.command.to_array(), r1.command.to_array());

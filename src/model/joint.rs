@@ -48,7 +48,7 @@ pub struct PassiveJoint {
 }
 
 impl PassiveJoint {
-    /// The elbow: damping 0.1 N·m·s/rad (MoBL-ARMS 4.1 [model], data/anatomy.md);
+    /// The elbow: damping 0.1 N·m·s/rad (MoBL-ARMS 4.1 \[model\], data/anatomy.md);
     /// end stop and friction: model assumptions, stiff enough to hold the range
     /// within 0.05 rad under full activation; friction 0.02 N·m, small enough
     /// that the relaxed forearm swings as a lightly damped pendulum for several

@@ -13,6 +13,7 @@ use crate::model::arm::Physics;
 use crate::model::dynamics::external_moments;
 use crate::model::muscle::{MuscleId, MUSCLE_COUNT};
 use crate::model::musculoskeletal::{JointMotion, MuscleStates};
+use crate::model::smooth::smoothstep;
 use crate::model::upper_arm::UpperArmMotion;
 
 /// Resting tone (1): the level each antagonist group keeps where the needed
@@ -20,13 +21,6 @@ use crate::model::upper_arm::UpperArmMotion;
 /// volunteers' 0.87 peak; it keeps the command smooth at rest, so a hold's
 /// linearisation describes it and no antagonist switches on and off.
 pub const RESTING_TONE: f64 = 0.01;
-
-/// 0 below 0, 1 above 1, and 3x² − 2x³ between: a step with a continuous
-/// slope.
-fn smoothstep(x: f64) -> f64 {
-    let x = x.clamp(0.0, 1.0);
-    x * x * (3.0 - 2.0 * x)
-}
 
 /// A signed moment split into its positive and negative parts' smooth
 /// versions, (√(M² + ε²) ± M)/2: their difference is M, both ε/2 at M = 0.
@@ -106,7 +100,7 @@ pub struct Allocation {
 
 impl Allocation {
     /// The allocation for the desired motion of both joints, on top of the
-    /// co-contraction level (balanced: see [`Allocation::balanced`]), the
+    /// co-contraction level (balanced: see `Allocation::balanced`), the
     /// level reduced where it would leave a muscle above `reserve` (its
     /// active state, 0–1) holding the pose: co-contraction takes only the
     /// room the hold leaves (a muscle that holds the posture near its limit
@@ -459,7 +453,7 @@ impl Allocation {
     /// moments balance to rounding.
     ///
     /// The biceps take their relief share of the flexor group's level (see
-    /// [`Allocation::relief_share`]; the full level almost everywhere).
+    /// `Allocation::relief_share`; the full level almost everywhere).
     pub fn active(&self, extra_elbow: f64, extra_forearm: f64) -> [f64; MUSCLE_COUNT] {
         self.allocate(
             self.elbow_needed + extra_elbow,

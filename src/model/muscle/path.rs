@@ -42,7 +42,7 @@ const FOREARM_ONLY: usize = 4;
 const MIXED_START: usize = 9;
 pub(super) const MONOMIAL_COUNT: usize = 19;
 
-/// The monomials of [`MONOMIALS`] and their two partial derivatives at one
+/// The monomials of `MONOMIALS` and their two partial derivatives at one
 /// pose: computed once per pose and shared by all muscles.
 #[derive(Debug, Clone, Copy)]
 pub struct Pose {
@@ -93,7 +93,7 @@ impl Pose {
     }
 }
 
-/// A polynomial P(θe, θp) = Σ c_ij θe^i θp^j over [`MONOMIALS`] (m), with a
+/// A polynomial P(θe, θp) = Σ c_ij θe^i θp^j over `MONOMIALS` (m), with a
 /// coefficient for every monomial (zero where the fit has none): a fixed,
 /// branch-free sum the compiler unrolls.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -163,7 +163,7 @@ impl<const L: usize> PolynomialSums<L> {
 
 impl PathPolynomial {
     /// The polynomial of the coefficients (i, j, c_ij); panics on a
-    /// monomial outside [`MONOMIALS`] or on a repeated one.
+    /// monomial outside `MONOMIALS` or on a repeated one.
     pub fn new(terms: &[(i32, i32, f64)]) -> Self {
         let mut coefficients = [0.0; MONOMIAL_COUNT];
         let mut seen = [false; MONOMIAL_COUNT];

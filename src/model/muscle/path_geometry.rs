@@ -3,7 +3,7 @@
 //! triceps: their MoBL moment arms are equal) are stored by monomial across polynomials, so
 //! each monomial of the pose multiplies one row of coefficients: a
 //! matrix-vector product the compiler vectorises, 6 polynomials for 9 paths.
-//! The sums are [`PolynomialSums::at_pose`], which each muscle's own
+//! The sums are `PolynomialSums::at_pose`, which each muscle's own
 //! `path.at_pose` uses too, so the results agree bit for bit. The muscles
 //! crossing the shoulder add their length change with its flexion.
 
