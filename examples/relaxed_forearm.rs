@@ -4,10 +4,13 @@
 //! equilibrium (data/mobl_passive_elbow.csv, shoulder 0, with this model's
 //! own forearm + hand gravity moment) and MoBL's passive BIClong force.
 //! Then the elbow pendulum test of Son et al. (1993): the relaxed forearm
-//! dropped from full extension with gravity across the upper arm, its first
-//! two peak angular velocities beside the 40 healthy subjects' (data/anatomy.md).
+//! released near full extension with gravity across the upper arm, its
+//! first two peak angular velocities beside the 40 healthy subjects'
+//! (data/anatomy.md), at two release angles (the source gives none) and
+//! without the joints' damping and friction.
 //! `cargo run --release --example relaxed_forearm`.
 
+use activearm::model::joint::{PassiveJoint, ELBOW_RANGE};
 use activearm::model::{Arm, Inputs, MuscleId, Parameters, GRAVITY};
 
 const RELEASE: f64 = 1.2;
@@ -113,21 +116,31 @@ fn main() {
 /// the first and second peak angular velocities (rad/s).
 const MEASURED_PEAKS: [(f64, f64); 2] = [(6.19, 1.34), (5.17, 1.03)];
 
-/// The elbow pendulum test: the subject prone, the upper arm on the table,
-/// the relaxed forearm released from horizontal (full extension) to swing
-/// down under gravity. Here the upper arm hangs and an upper-arm
-/// acceleration turns the effective gravity forward, across the upper arm
-/// in the elbow's plane, as in the prone test (the shoulder posture of the
-/// biarticular muscles differs: hanging here, abducted there).
-fn pendulum_test() {
-    let mut p = Parameters::relaxed(0.0);
-    p.elbow_angle_start = 0.0;
+/// Release angles (rad) of the pendulum test: near full extension, clear
+/// of the extension stop (the usual prone set-up drops the forearm from
+/// horizontal; the abstract gives no angle), and a lower release, to show
+/// how much the assumption matters.
+const RELEASES: [f64; 2] = [0.05, 0.2];
+
+/// The elbow pendulum test as usually set up: the subject prone, the upper
+/// arm on the table, the relaxed forearm released near horizontal to swing
+/// down under gravity (assumed: the abstract says only "prone"). Here the
+/// upper arm hangs and an upper-arm acceleration turns the effective
+/// gravity forward, across the upper arm in the elbow's plane (the
+/// biarticular muscles see a hanging shoulder, not the test's). The peak
+/// angular velocities of the first swings and the largest angle reached;
+/// `joints` replaces the passive joints (the undamped control).
+fn pendulum(release: f64, joints: Option<(PassiveJoint, PassiveJoint)>) -> (Vec<f64>, f64) {
+    let p = Parameters::relaxed(release);
     let inputs = Inputs {
         // Effective gravity g·x̂: g·(−ẑ) minus this acceleration.
         shoulder_acceleration: [-GRAVITY, 0.0, -GRAVITY],
-        ..Inputs::holding(0.0, 0.0)
+        ..Inputs::holding(release, 0.0)
     };
     let mut arm = Arm::initialized(p, inputs, 0.0).unwrap();
+    if let Some((elbow, forearm)) = joints {
+        arm.set_joints(elbow, forearm);
+    }
     let mut velocities = Vec::new();
     let mut largest_angle: f64 = 0.0;
     for _ in 0..(4.0 / STEP) as usize {
@@ -135,25 +148,52 @@ fn pendulum_test() {
         velocities.push(arm.outputs().elbow_velocity);
         largest_angle = largest_angle.max(arm.outputs().elbow_angle);
     }
-    let peaks = velocity_peaks(&velocities);
+    (velocity_peaks(&velocities), largest_angle)
+}
+
+fn pendulum_test() {
+    println!("elbow pendulum test (Son et al. 1993, 40 healthy subjects, prone; release assumed):");
+    let measured: Vec<String> = MEASURED_PEAKS
+        .iter()
+        .map(|(mean, sd)| format!("{mean:.2} ± {sd:.2}"))
+        .collect();
     println!(
-        "elbow pendulum test (Son et al. 1993: prone, relaxed forearm dropped from full extension):"
-    );
-    for (k, (mean, sd)) in MEASURED_PEAKS.iter().enumerate() {
-        let model = peaks.get(k).copied().unwrap_or(f64::NAN);
-        println!(
-            "  peak angular velocity {}: {model:.2} rad/s (40 healthy subjects {mean:.2} ± {sd:.2}: \
-             {:+.1} SD)",
-            k + 1,
-            (model - mean) / sd
-        );
-    }
-    println!(
-        "  ratio of the second to the first: {:.2} (the subjects' means: {:.2})",
-        peaks[1] / peaks[0],
+        "  subjects' peak angular velocities: {} rad/s (ratio of the means {:.2})",
+        measured.join(", "),
         MEASURED_PEAKS[1].0 / MEASURED_PEAKS[0].0
     );
-    println!("  first swing reaches {largest_angle:.3} rad");
+    for release in RELEASES {
+        let (peaks, largest_angle) = pendulum(release, None);
+        let peak = |k: usize| peaks.get(k).copied().unwrap_or(f64::NAN);
+        let sds: Vec<String> = MEASURED_PEAKS
+            .iter()
+            .enumerate()
+            .map(|(k, (mean, sd))| format!("{:.2} ({:+.1} SD)", peak(k), (peak(k) - mean) / sd))
+            .collect();
+        println!(
+            "  released at {release:.2} rad: {} rad/s, ratio {:.2}; the first swing reaches \
+             {largest_angle:.3} rad (flexion range end {:.3})",
+            sds.join(", "),
+            peak(1) / peak(0),
+            ELBOW_RANGE.1
+        );
+    }
+    let undamped = |joint: PassiveJoint| PassiveJoint {
+        damping: 0.0,
+        friction_moment: 0.0,
+        ..joint
+    };
+    let joints = (
+        undamped(PassiveJoint::elbow()),
+        undamped(PassiveJoint::forearm()),
+    );
+    let (peaks, _) = pendulum(RELEASES[0], Some(joints));
+    let shown: Vec<String> = peaks.iter().take(3).map(|p| format!("{p:.2}")).collect();
+    println!(
+        "  without the joints' damping and friction (released at {:.2} rad): {} rad/s",
+        RELEASES[0],
+        shown.join(", ")
+    );
 }
 
 /// The magnitudes of the successive extrema of the angular velocity (one

@@ -319,38 +319,65 @@ fn the_relaxed_forearm_rests_at_mobls_passive_equilibrium() {
 }
 
 /// The elbow pendulum test (Son et al. 1993, data/anatomy.md: 40 healthy
-/// subjects prone, the relaxed forearm dropped from horizontal): the first
-/// two peak angular velocities, 6.19 ± 1.34 and 5.17 ± 1.03 rad/s. Here the
-/// upper arm hangs and an upper-arm acceleration turns the effective
-/// gravity across it, forward; the release is at full extension (the
-/// abstract gives no angle). Both peaks within 2 SD of the subjects' means,
-/// the second smaller: a swing that neither runs free nor is overdamped.
+/// subjects, prone): the first two peak angular velocities, 6.19 ± 1.34 and
+/// 5.17 ± 1.03 rad/s. Here the upper arm hangs and an upper-arm
+/// acceleration turns the effective gravity across it, forward; the relaxed
+/// forearm is released at 0.05 rad, near full extension (assumed: the usual
+/// prone set-up drops it from horizontal, the abstract gives no angle). The
+/// first swing flexes; both peaks within 2 SD of the subjects' means, the
+/// second smaller. The same arm without its joints' damping and friction
+/// swings on undiminished and fails the same criterion: the test tells a
+/// damped swing from an undamped one.
 #[test]
 fn the_relaxed_forearm_swings_as_in_the_elbow_pendulum_test() {
-    use activearm::model::{Inputs, Parameters, GRAVITY};
-    let p = Parameters::relaxed(0.0);
-    let inputs = Inputs {
-        shoulder_acceleration: [-GRAVITY, 0.0, -GRAVITY],
-        ..Inputs::holding(0.0, 0.0)
+    use activearm::model::joint::PassiveJoint;
+    use activearm::model::{Arm, Inputs, Parameters, GRAVITY};
+    const MEASURED: [(f64, f64); 2] = [(6.19, 1.34), (5.17, 1.03)];
+    let release = 0.05;
+    let swing = |joints: Option<(PassiveJoint, PassiveJoint)>| -> Vec<f64> {
+        let inputs = Inputs {
+            shoulder_acceleration: [-GRAVITY, 0.0, -GRAVITY],
+            ..Inputs::holding(release, 0.0)
+        };
+        let mut arm = Arm::initialized(Parameters::relaxed(release), inputs, 0.0).unwrap();
+        if let Some((elbow, forearm)) = joints {
+            arm.set_joints(elbow, forearm);
+        }
+        let mut velocities = Vec::new();
+        common::run(&mut arm, 1.5, 1e-3, |a| {
+            velocities.push(a.outputs().elbow_velocity)
+        });
+        // Signed velocity extrema, one per half-swing.
+        velocities
+            .windows(3)
+            .filter(|w| (w[1] - w[0]) * (w[2] - w[1]) < 0.0 && w[1].abs() > 0.05)
+            .map(|w| w[1])
+            .collect()
     };
-    let mut arm = activearm::model::Arm::initialized(p, inputs, 0.0).unwrap();
-    let mut velocities = Vec::new();
-    common::run(&mut arm, 1.5, 1e-3, |a| {
-        velocities.push(a.outputs().elbow_velocity)
-    });
-    let peaks: Vec<f64> = velocities
-        .windows(3)
-        .filter(|w| (w[1] - w[0]) * (w[2] - w[1]) < 0.0 && w[1].abs() > 0.05)
-        .map(|w| w[1].abs())
-        .collect();
-    assert!(peaks.len() >= 2, "peaks {peaks:?}");
-    for (peak, (mean, sd)) in peaks.iter().zip([(6.19, 1.34), (5.17, 1.03)]) {
-        assert!(
-            (peak - mean).abs() <= 2.0 * sd,
-            "peak {peak:.2} rad/s, subjects {mean} ± {sd}: peaks {peaks:?}"
-        );
-    }
-    assert!(peaks[1] < peaks[0], "peaks {peaks:?}");
+    let like_the_subjects = |peaks: &[f64]| {
+        peaks.len() >= 2
+            && peaks
+                .iter()
+                .zip(MEASURED)
+                .all(|(peak, (mean, sd))| (peak.abs() - mean).abs() <= 2.0 * sd)
+            && peaks[1].abs() < peaks[0].abs()
+    };
+    let peaks = swing(None);
+    assert!(peaks[0] > 0.0, "the first swing flexes: {peaks:?}");
+    assert!(
+        like_the_subjects(&peaks),
+        "peaks {peaks:?}, subjects {MEASURED:?}"
+    );
+    let undamped = |joint: PassiveJoint| PassiveJoint {
+        damping: 0.0,
+        friction_moment: 0.0,
+        ..joint
+    };
+    let free = swing(Some((
+        undamped(PassiveJoint::elbow()),
+        undamped(PassiveJoint::forearm()),
+    )));
+    assert!(!like_the_subjects(&free), "undamped peaks {free:?}");
 }
 
 /// `shoulder.muscle_moment` is the biarticular muscles' tension times their

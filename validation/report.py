@@ -371,18 +371,24 @@ def relaxed_forearm_section(out):
             "J. Med. Biol. Eng. 21, 2001, modelled as a linear spring and damper).", "",
             "**Against measured swings (out of sample: nothing was fitted to them).** The "
             "pendulum test printed last follows Son et al. 1993 (data/anatomy.md: 40 healthy "
-            "subjects prone, the relaxed forearm dropped from horizontal; first and second "
-            "peak angular velocities 6.19 ± 1.34 and 5.17 ± 1.03 rad/s). The model drops "
-            "from full extension with the effective gravity turned across the upper arm "
-            "(the abstract gives no release angle; the biarticular muscles see a hanging "
-            "shoulder, not an abducted one). It swings faster than the subjects (first peak "
-            "about 1.6 SD above their mean, second about 1.1 SD) and loses a little more "
-            "per half-swing (ratio 0.75 against 0.84 of the means): the relaxed human arm "
-            "resists the drop more and dissipates less per swing than the model's joint "
-            "damping (0.1 N·m·s/rad, MoBL) and friction (0.02 N·m, assumed) do; without "
-            "them the model swings undamped at 9.6 rad/s, as its passive muscle elements "
-            "store and return energy. A test holds both peaks within 2 SD of the subjects' "
-            "means. Neither damping nor friction is fitted to these data.", ""]
+            "subjects prone; first and second peak angular velocities 6.19 ± 1.34 and "
+            "5.17 ± 1.03 rad/s). The abstract gives neither the release angle nor the "
+            "shoulder posture: the model is released near full extension (0.05 rad, clear "
+            "of the extension stop; the usual prone set-up drops the forearm from "
+            "horizontal) and at 0.2 rad, with the effective gravity turned across a hanging "
+            "upper arm. As printed, it swings faster than the subjects' means at either "
+            "release (the release angle alone moves the peaks by about 0.5 SD) and loses a "
+            "little more per half-swing; its first swing reaches the flexion stop at 130°. "
+            "Candidate causes, not separated here: a lower release in the test, the "
+            "subjects' larger resistance (residual tone, passive tissue) or inertia "
+            "(goniometer), the shoulder posture of the biarticular muscles, and the "
+            "dissipation of the model's joint damping (0.1 N·m·s/rad, MoBL) and friction "
+            "(0.02 N·m, assumed); without them the model swings on undiminished (printed "
+            "last), as its passive muscle elements store and return energy. A test holds "
+            "both peaks within 2 SD of the subjects' means and checks that the undamped arm "
+            "fails that. The subjects' peak accelerations (same abstract) are not compared: "
+            "their definition is not given (the second is larger than the first). Neither "
+            "damping nor friction is fitted to these data.", ""]
 
 
 #: The body.preset items run by --body-presets: (value, label).

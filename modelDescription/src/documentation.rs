@@ -990,9 +990,9 @@ pub const VALIDATION: Validation = Validation {
          run (it was not installable where this was written).",
         "Relaxed forearm: it comes to rest 0.039 rad below the angle where MoBL's passive \
          moment carries it. In the elbow pendulum test of Son et al. 1993 (40 healthy \
-         subjects) it swings faster: peak angular velocities 8.38 and 6.29 rad/s against \
-         6.19 +- 1.34 and 5.17 +- 1.03 (+1.6 and +1.1 SD; release angle assumed, as the \
-         source gives none).",
+         subjects) it swings faster: peak angular velocities 8.13 and 6.08 rad/s against \
+         6.19 +- 1.34 and 5.17 +- 1.03 (+1.4 and +0.9 SD; released at 0.05 rad, an \
+         assumption, as the source gives no angle; 0.9 and 0.3 SD released at 0.2 rad).",
     ],
     full_report: "The full report, every metric in and out of sample for each mode and body \
                   size with plots: bash scripts/report.sh (writes results/report/report.md). \
@@ -1025,7 +1025,7 @@ const LIMITATIONS: &[&str] = &[
      active flexion.",
     "Passive joint damping is MoBL-ARMS's; friction and the end stops are assumptions, \
      not fitted to the measured relaxed swings (the pendulum test, where the model swings \
-     1.1-1.6 SD faster than healthy subjects).",
+     0.3-1.4 SD faster than healthy subjects, depending on the assumed release).",
     "Paper mode, literal, reproduces the paper's movement but not its saturated biceps \
      (see Validation summary); the paper's controller behind physiological delays is \
      warned about at most postures.",

@@ -30,7 +30,7 @@ pub mod parameters;
 pub mod reaction;
 pub mod segments;
 pub mod side;
-pub mod smooth;
+pub(crate) mod smooth;
 pub mod stability;
 pub mod state;
 pub mod step_stiffness;
