@@ -23,6 +23,7 @@ pub mod gain_memo;
 pub mod inputs;
 pub mod integrator;
 pub mod joint;
+pub(crate) mod matrix_exponential;
 pub mod muscle;
 pub mod musculoskeletal;
 pub mod outputs;

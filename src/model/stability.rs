@@ -18,6 +18,7 @@ use nalgebra::DMatrix;
 use super::arm::Arm;
 use super::delay_line::{Command, DelayLine, COMMAND_SIZE};
 use super::joint::PassiveJoint;
+use super::matrix_exponential;
 
 /// Stages of the delay's approximation in the analysis.
 pub const DELAY_STAGES: usize = 8;
@@ -185,7 +186,7 @@ fn growth_of(system: &DMatrix<f64>) -> Stability {
     if !system.iter().all(|v| v.is_finite()) {
         return Stability::UNKNOWN;
     }
-    let mut power = (system * GROWTH_STEP).exp();
+    let mut power = matrix_exponential::exp(&(system * GROWTH_STEP));
     let mut log_scale = 0.0;
     let mut horizon = GROWTH_STEP;
     for _ in 0..GROWTH_SQUARINGS {

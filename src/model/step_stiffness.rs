@@ -22,6 +22,7 @@ use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 use super::arm::Arm;
+use super::matrix_exponential;
 use super::stability::central_jacobian;
 use super::state::State;
 
@@ -90,7 +91,7 @@ fn rk4_amplification(jacobian: &DMatrix<f64>, h: f64) -> DMatrix<f64> {
 /// beside the fastest mode so that the exponential stays representable.
 fn motion_growth(jacobian: &DMatrix<f64>) -> f64 {
     let tau = (1.0 / jacobian.norm()).min(0.01);
-    power_growth((jacobian * tau).exp(), tau)
+    power_growth(matrix_exponential::exp(&(jacobian * tau)), tau)
 }
 
 /// ln ρ(M)/τ for a matrix `power` = M of one span τ, from ‖M^k‖ with
