@@ -117,6 +117,14 @@ mod tests {
     }
 
     #[test]
+    fn a_fast_decay_over_many_squarings_keeps_its_relative_accuracy() {
+        // Norm 100: eight squarings of e^{-0.39}.
+        let e = exp(&DMatrix::from_element(1, 1, -100.0));
+        assert!((e[(0, 0)] / (-100.0_f64).exp() - 1.0).abs() < 1e-12, "{e}");
+        assert_eq!(exp(&DMatrix::zeros(0, 0)).nrows(), 0);
+    }
+
+    #[test]
     fn a_non_finite_matrix_gives_a_non_finite_result() {
         let a = DMatrix::from_row_slice(2, 2, &[0.0, f64::NAN, 0.0, -1.0]);
         assert!(exp(&a).iter().any(|v| !v.is_finite()));
