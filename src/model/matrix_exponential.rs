@@ -1,14 +1,18 @@
 //! The exponential of a square matrix, for the stability analysis and the
-//! step-stiffness survey, which only need e^{A·τ} of a modest matrix to
-//! near machine precision.
+//! step-stiffness survey, which need e^{A·τ} of a modest matrix (about
+//! 120 × 120 in human mode) far more accurately than the growth rates they
+//! derive from it are reported, and often.
 //!
 //! Scaling and squaring with a degree-12 Taylor polynomial evaluated by
 //! Paterson–Stockmeyer (five products): A is scaled by 2^−s until its
 //! 1-norm is at most [`SCALED_NORM`], where the truncated series is within
-//! ‖B‖¹³/13! ≈ 2·10⁻¹⁴ of the exponential, and the result squared s times.
-//! It takes about a fifth of the matrix products of nalgebra's Padé
-//! `exp` (whose norm estimates alone cost several products) at the sizes
-//! met here (about 120 × 120); the growth rates agree with it to rounding.
+//! about ‖B‖¹³/13! ≈ 2·10⁻¹⁴ (relative) of the exponential, and the result
+//! squared s times. With the 1-norm this takes more squarings than
+//! nalgebra's Padé `exp` (which scales by estimates of ‖A^k‖^{1/k}), but no
+//! linear solve: for the default human-mode system 1.46 against 2.03 ms,
+//! the Padé denominator's LU solve with 120 right-hand sides alone costing
+//! about seven products. The growth rates agree with nalgebra's to six
+//! decimals.
 
 use nalgebra::DMatrix;
 
@@ -41,15 +45,20 @@ fn one_norm(a: &DMatrix<f64>) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// e^a of a square matrix; not finite where `a` is not.
+/// e^a of a square matrix; not finite where `a` is not, nor where its norm
+/// is beyond what [`MAX_SQUARINGS`] squarings can scale down.
 pub fn exp(a: &DMatrix<f64>) -> DMatrix<f64> {
+    assert!(a.is_square(), "the exponential of a square matrix");
     let n = a.nrows();
     let norm = one_norm(a);
     let squarings = if norm > SCALED_NORM {
-        ((norm / SCALED_NORM).log2().ceil() as i32).clamp(0, MAX_SQUARINGS)
+        (norm.log2() - SCALED_NORM.log2()).ceil() as i32
     } else {
         0
     };
+    if squarings > MAX_SQUARINGS {
+        return DMatrix::from_element(n, n, f64::NAN);
+    }
     let b = a * 2f64.powi(-squarings);
     let b2 = &b * &b;
     let b3 = &b2 * &b;
@@ -78,16 +87,48 @@ mod tests {
         (x - y).amax() / y.amax()
     }
 
+    /// Relative error of a scalar exponential.
+    fn scalar_error(x: f64) -> f64 {
+        let e = exp(&DMatrix::from_element(1, 1, x));
+        (e[(0, 0)] / x.exp() - 1.0).abs()
+    }
+
+    #[test]
+    fn the_unscaled_polynomial_is_the_series_to_its_truncation() {
+        // At the scaled norm no squaring: the error is the series' tail,
+        // 0.5¹³/13!/e^0.5 ≈ 2e-14 (without its last term, 1/12!, 3e-13).
+        assert!(scalar_error(SCALED_NORM) < 1e-13);
+        assert!(scalar_error(-SCALED_NORM) < 1e-13);
+    }
+
+    #[test]
+    fn growing_and_non_normal_exponentials_are_exact() {
+        // A growing mode over seven squarings.
+        assert!(scalar_error(50.0) < 1e-12, "{}", scalar_error(50.0));
+        // A Jordan block: e^{[[λ, 1], [0, λ]] t} = e^{λt} [[1, t], [0, 1]].
+        let (lambda, t) = (-40.0_f64, 0.3_f64);
+        let a = DMatrix::from_row_slice(2, 2, &[lambda * t, t, 0.0, lambda * t]);
+        let expected = DMatrix::from_row_slice(2, 2, &[1.0, t, 0.0, 1.0]) * (lambda * t).exp();
+        assert!(relative_difference(&exp(&a), &expected) < 1e-12);
+    }
+
+    #[test]
+    fn a_norm_beyond_the_squarings_is_refused_as_not_finite() {
+        assert!(exp(&DMatrix::from_element(1, 1, -1e20))[(0, 0)].is_nan());
+        assert!(exp(&DMatrix::from_element(1, 1, f64::MAX))[(0, 0)].is_nan());
+    }
+
     #[test]
     fn a_rotation_and_a_decay_are_exact() {
         // e^{[[0, -w], [w, 0]] t} is a rotation by w·t; e^{-k t} a decay.
-        let (w, k) = (3.0_f64, 250.0_f64);
+        let (w, k) = (3.0_f64, 25.0_f64);
         let a = DMatrix::from_row_slice(3, 3, &[0.0, -w, 0.0, w, 0.0, 0.0, 0.0, 0.0, -k]);
         let e = exp(&(&a * 0.7));
         let (c, s) = ((w * 0.7).cos(), (w * 0.7).sin());
         let expected =
             DMatrix::from_row_slice(3, 3, &[c, -s, 0.0, s, c, 0.0, 0.0, 0.0, (-k * 0.7).exp()]);
         assert!((&e - &expected).amax() < 1e-13, "{e}");
+        assert!((e[(2, 2)] / expected[(2, 2)] - 1.0).abs() < 1e-12, "{e}");
     }
 
     #[test]
@@ -119,8 +160,7 @@ mod tests {
     #[test]
     fn a_fast_decay_over_many_squarings_keeps_its_relative_accuracy() {
         // Norm 100: eight squarings of e^{-0.39}.
-        let e = exp(&DMatrix::from_element(1, 1, -100.0));
-        assert!((e[(0, 0)] / (-100.0_f64).exp() - 1.0).abs() < 1e-12, "{e}");
+        assert!(scalar_error(-100.0) < 1e-12, "{}", scalar_error(-100.0));
         assert_eq!(exp(&DMatrix::zeros(0, 0)).nrows(), 0);
     }
 
