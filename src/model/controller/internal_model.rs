@@ -37,17 +37,17 @@ const CUT_BACK_REFINEMENTS: usize = 3;
 /// Sweeps of the elbow-group / pronation-corrector balance (at most).
 const BALANCE_SWEEPS: usize = 4;
 /// Width (of PT's active state, 0–1) below the reserve over which the
-/// biceps relief sets in ([`Allocation::relief_share`]): PT's hold is bent
+/// biceps relief sets in ([`Allocation::relief_shares`]): PT's hold is bent
 /// smoothly toward the reserve (a model choice, as the co-contraction
 /// reserve is).
 const BICEPS_RELIEF_KNEE: f64 = 0.1;
 /// What the biceps must be able to take off PT's hold (of its active
 /// state) for the full relief; below it the relief fades to none, so that
-/// it does not jump where that room vanishes ([`Allocation::relief_share`]).
+/// it does not jump where that room vanishes ([`Allocation::relief_shares`]).
 const RELIEF_FADE: f64 = 0.02;
 /// Margin (of PT's active state) by which the one-sweep estimate of PT's
 /// hold must lie below the relief's start to skip it
-/// ([`Allocation::relief_share`]).
+/// ([`Allocation::relief_shares`]).
 const ONE_SWEEP_MARGIN: f64 = 0.05;
 /// Relative residual of the correctors' elbow moment at which the balance
 /// stops sweeping: rounding, so stopping early changes nothing visible.
@@ -92,10 +92,28 @@ pub struct Allocation {
     forearm_tone: f64,
     flexor_room: f64,
     extensor_room: f64,
-    /// The biceps' share (0–1) of the flexor group's level: 1 but where
-    /// PT holding the pose would near the reserve (see
-    /// [`Allocation::relief_share`]).
-    biceps_share: f64,
+    /// The supinating flexors' shares of the flexor group's level: 1 but
+    /// where PT holding the pose would near the reserve (see
+    /// [`Allocation::relief_shares`]).
+    shares: ReliefShares,
+}
+
+/// The shares (0–1) of the flexor group's level that the flexors which
+/// supinate a pronated forearm take: the biceps heads, and BRD (its
+/// pronation moment arm turns supinating in pronation). 1: the paper's
+/// groups, every flexor at the group's level.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ReliefShares {
+    biceps: f64,
+    brachioradialis: f64,
+}
+
+impl ReliefShares {
+    /// Every flexor at the group's level.
+    const NONE: ReliefShares = ReliefShares {
+        biceps: 1.0,
+        brachioradialis: 1.0,
+    };
 }
 
 impl Allocation {
@@ -376,10 +394,10 @@ impl Allocation {
             forearm_tone: 2.0 * RESTING_TONE * pronator_capacity.min(supinator_capacity),
             flexor_room: group_room(1.0),
             extensor_room: group_room(-1.0),
-            biceps_share: 1.0,
+            shares: ReliefShares::NONE,
         };
-        allocation.biceps_share =
-            allocation.relief_share(elbow_hold_needed, forearm_hold_needed, pronator_limit);
+        allocation.shares =
+            allocation.relief_shares(elbow_hold_needed, forearm_hold_needed, pronator_limit);
         allocation
     }
 
@@ -392,20 +410,44 @@ impl Allocation {
     /// toward it over [`BICEPS_RELIEF_KNEE`]), on the line through the holds
     /// with full and with no biceps share (PT's total is nearly linear in
     /// it; flatter where PT's total is capped at full activation, which
-    /// leaves PT above the aim); as far as the biceps can take PT down: with
-    /// no biceps share at all PT may still be above it. The relief is
-    /// scaled by how much the biceps can take off PT, so that it fades
-    /// where they cannot help (no jump where that room vanishes). The share
-    /// is 1, the paper's groups, where PT's hold is below the limit by the
-    /// knee. It is set on the hold of the pose (no acceleration, no joint
+    /// leaves PT above the aim); as far as the biceps can take PT down.
+    /// Where PT is still above the aim with no biceps share at all, BRD,
+    /// which supinates a pronated forearm too, is relieved the same way
+    /// (on the line through the holds with full and with no BRD share, the
+    /// biceps at theirs): only there, since BRD's elbow moment is large
+    /// beside its supination and the flexors' higher level that makes it
+    /// up raises PT's own flexion share, so relieving BRD first would have
+    /// kept PT higher at some poses. Each relief is scaled by how much its
+    /// muscles can take off PT, so that it fades where they cannot help (no
+    /// jump where that room vanishes), and BRD's starts where the biceps'
+    /// is used up, so the shares are continuous in the pose. The shares
+    /// are 1, the paper's groups, where PT's hold is below the limit by the
+    /// knee. They are set on the hold of the pose (no acceleration, no joint
     /// damping; the muscles' capacity as evaluated for `muscles`, at the
     /// desired speed, as for the co-contraction cut-back), not on the
     /// motion: a share that followed the motion's demand would take the
     /// biceps out of every fast flexion that drives PT high.
-    fn relief_share(&self, elbow_needed: f64, forearm_needed: f64, pronator_limit: f64) -> f64 {
+    fn relief_shares(
+        &self,
+        elbow_needed: f64,
+        forearm_needed: f64,
+        pronator_limit: f64,
+    ) -> ReliefShares {
         let pt = MuscleId::PT.index();
         let knee = BICEPS_RELIEF_KNEE;
         let start = pronator_limit - knee;
+        // PT's demand, not capped at full activation: capped, PT's hold is
+        // flat in the shares wherever it would exceed full activation, and
+        // the relief would see nothing to gain there.
+        let pt_with = |shares: ReliefShares| {
+            self.allocate_in_sweeps(
+                elbow_needed,
+                forearm_needed,
+                shares,
+                BALANCE_SWEEPS,
+                f64::INFINITY,
+            )[pt]
+        };
         // Most poses are far from the limit: one sweep tells. It leaves out
         // PT's own flexion, so the flexors' level and with it the biceps'
         // supination come out too high, and PT's total too, wherever the
@@ -413,24 +455,37 @@ impl Allocation {
         // flexion) PT holds little. The margin covers the difference
         // (`tests::one_sweep_never_hides_a_relief` checks it over the
         // grid).
-        if self.allocate_in_sweeps(elbow_needed, forearm_needed, 1.0, 1)[pt]
+        if self.allocate_in_sweeps(elbow_needed, forearm_needed, ReliefShares::NONE, 1, 1.0)[pt]
             <= start - ONE_SWEEP_MARGIN
         {
-            return 1.0;
+            return ReliefShares::NONE;
         }
-        let full = self.allocate(elbow_needed, forearm_needed, 1.0)[pt];
+        let full = pt_with(ReliefShares::NONE);
         if full <= start {
-            return 1.0;
+            return ReliefShares::NONE;
         }
-        let none = self.allocate(elbow_needed, forearm_needed, 0.0)[pt];
-        // What PT must lose, and what the biceps can take off it.
-        let excess = full - soft_limit(full, pronator_limit, knee);
-        let available = full - none;
-        if available <= 0.0 {
-            return 1.0;
+        let aim = soft_limit(full, pronator_limit, knee);
+        let no_biceps = pt_with(ReliefShares {
+            biceps: 0.0,
+            ..ReliefShares::NONE
+        });
+        let biceps = share_toward(full, no_biceps, aim);
+        // PT's hold with the biceps at their share (on the same line).
+        let after_biceps = full - (1.0 - biceps) * (full - no_biceps);
+        if after_biceps <= aim {
+            return ReliefShares {
+                biceps,
+                ..ReliefShares::NONE
+            };
         }
-        let effect = smoothstep(available / RELIEF_FADE);
-        1.0 - (excess / available).min(1.0) * effect
+        let no_brachioradialis = pt_with(ReliefShares {
+            biceps,
+            brachioradialis: 0.0,
+        });
+        ReliefShares {
+            biceps,
+            brachioradialis: share_toward(after_biceps, no_brachioradialis, aim),
+        }
     }
 
     /// Moment (N·m) per unit of a feedback signal at each joint: the weaker
@@ -452,36 +507,40 @@ impl Allocation {
     /// flexes) is fed back to the groups in a few (secant) sweeps, so the
     /// moments balance to rounding.
     ///
-    /// The biceps take their relief share of the flexor group's level (see
-    /// `Allocation::relief_share`; the full level almost everywhere).
+    /// The biceps and BRD take their relief shares of the flexor group's
+    /// level (see `Allocation::relief_shares`; the full level almost
+    /// everywhere).
     pub fn active(&self, extra_elbow: f64, extra_forearm: f64) -> [f64; MUSCLE_COUNT] {
         self.allocate(
             self.elbow_needed + extra_elbow,
             self.forearm_needed + extra_forearm,
-            self.biceps_share,
+            self.shares,
         )
     }
 
     /// The active states for the muscles' `elbow_needed` and
-    /// `forearm_needed` moments (N·m) with the biceps at `biceps_share`
-    /// (0–1) of the flexor group's level.
+    /// `forearm_needed` moments (N·m) with the supinating flexors at their
+    /// `shares` of the flexor group's level.
     fn allocate(
         &self,
         elbow_needed: f64,
         forearm_needed: f64,
-        biceps_share: f64,
+        shares: ReliefShares,
     ) -> [f64; MUSCLE_COUNT] {
-        self.allocate_in_sweeps(elbow_needed, forearm_needed, biceps_share, BALANCE_SWEEPS)
+        self.allocate_in_sweeps(elbow_needed, forearm_needed, shares, BALANCE_SWEEPS, 1.0)
     }
 
     /// [`Allocation::allocate`] in at most `sweeps` sweeps (1: the first
-    /// sweep's states, the correctors' elbow moment left out).
+    /// sweep's states, the correctors' elbow moment left out), PT's active
+    /// state capped at `pronator_cap` (1: full activation; ∞: PT's demand,
+    /// for the relief).
     fn allocate_in_sweeps(
         &self,
         elbow_needed: f64,
         forearm_needed: f64,
-        biceps_share: f64,
+        shares: ReliefShares,
         sweeps: usize,
+        pronator_cap: f64,
     ) -> [f64; MUSCLE_COUNT] {
         let (pt, sup) = (MuscleId::PT.index(), MuscleId::SUP.index());
         let biceps = [MuscleId::BIClong.index(), MuscleId::BICshort.index()];
@@ -496,7 +555,10 @@ impl Allocation {
         };
         let supinator_capacity = moments[sup].1.abs();
         let biceps_capacity: f64 = biceps.iter().map(|&m| moments[m].0.abs()).sum();
-        let flexor_capacity = self.flexor_capacity - (1.0 - biceps_share) * biceps_capacity;
+        let brd = MuscleId::BRD.index();
+        let flexor_capacity = self.flexor_capacity
+            - (1.0 - shares.biceps) * biceps_capacity
+            - (1.0 - shares.brachioradialis) * moments[brd].0.abs();
         // One sweep: the groups' levels for the elbow moment left after the
         // correctors' `corrector_moment`, then the correctors for the
         // pronation moment left after the groups' side effect; returns the
@@ -510,7 +572,8 @@ impl Allocation {
             );
             let mut active: [f64; MUSCLE_COUNT] =
                 std::array::from_fn(|m| match MUSCLE_ROLES[m].elbow {
-                    _ if biceps.contains(&m) => baseline[m] + biceps_share * flexor_level,
+                    _ if biceps.contains(&m) => baseline[m] + shares.biceps * flexor_level,
+                    _ if m == brd => baseline[m] + shares.brachioradialis * flexor_level,
                     r if r > 0.0 => baseline[m] + flexor_level,
                     r if r < 0.0 => baseline[m] + extensor_level,
                     _ => baseline[m],
@@ -521,7 +584,7 @@ impl Allocation {
             let (pronation, supination) =
                 smooth_split(forearm_needed - side_effect, self.forearm_tone);
             let (pronator_extra, supinator_extra) = (
-                level(pronation, self.pronator_capacity, 1.0 - active[pt]),
+                level(pronation, self.pronator_capacity, pronator_cap - active[pt]),
                 level(supination, supinator_capacity, 1.0 - active[sup]),
             );
             active[pt] += pronator_extra;
@@ -562,6 +625,19 @@ impl Allocation {
         }
         active
     }
+}
+
+/// The share (0–1) of a relief that takes PT's hold from `full` toward
+/// `aim`, on the line to `relieved` (PT's hold with no share): 1 where PT is
+/// at or below the aim or the relief cannot lower it, faded in over
+/// [`RELIEF_FADE`] of what it can take off.
+fn share_toward(full: f64, relieved: f64, aim: f64) -> f64 {
+    let (excess, available) = (full - aim, full - relieved);
+    if available <= 0.0 || excess <= 0.0 {
+        return 1.0;
+    }
+    let effect = smoothstep(available / RELIEF_FADE);
+    1.0 - (excess / available).min(1.0) * effect
 }
 
 #[cfg(test)]
@@ -684,17 +760,26 @@ mod tests {
         // moments still balance.
         let pt = MuscleId::PT.index();
         let (allocation, active, reached) = hold_allocation(2.2, 1.0, FRAC_PI_2, 2.0);
-        let unrelieved =
-            allocation.allocate(allocation.elbow_needed, allocation.forearm_needed, 1.0);
+        let (elbow_needed, forearm_needed) = (allocation.elbow_needed, allocation.forearm_needed);
+        let unrelieved = allocation.allocate(elbow_needed, forearm_needed, ReliefShares::NONE);
         assert!(unrelieved[pt] >= 0.999, "{unrelieved:?}");
         // With no biceps share PT holds at 0.82 here: above the reserve
-        // (0.675), which the biceps alone cannot reach; the relief goes
-        // that far.
-        let no_biceps =
-            allocation.allocate(allocation.elbow_needed, allocation.forearm_needed, 0.0);
-        assert_eq!(allocation.biceps_share, 0.0);
+        // (0.675), which the biceps alone cannot reach; BRD, supinating
+        // here, is relieved too, as far as that takes PT to the aim (the
+        // reserve's soft version).
+        let no_biceps = ReliefShares {
+            biceps: 0.0,
+            ..ReliefShares::NONE
+        };
+        let biceps_only = allocation.allocate(elbow_needed, forearm_needed, no_biceps);
+        assert!(biceps_only[pt] > 0.8, "{biceps_only:?}");
+        assert_eq!(allocation.shares.biceps, 0.0);
+        let brd_share = allocation.shares.brachioradialis;
+        assert!(brd_share > 0.0 && brd_share < 1.0, "{brd_share}");
+        assert!(active[pt] < 0.72, "{active:?}");
+        let brachioradialis = MuscleId::BRD.index();
         assert!(
-            (active[pt] - no_biceps[pt]).abs() < 1e-12 && active[pt] < 0.85,
+            active[brachioradialis] < biceps_only[brachioradialis],
             "{active:?}"
         );
         let biceps = MuscleId::BIClong.index();
@@ -715,7 +800,11 @@ mod tests {
         let (allocation, active, reached) = hold_allocation(FRAC_PI_2, 0.0, 0.0, 1.0);
         assert_eq!(
             active,
-            allocation.allocate(allocation.elbow_needed, allocation.forearm_needed, 1.0)
+            allocation.allocate(
+                allocation.elbow_needed,
+                allocation.forearm_needed,
+                ReliefShares::NONE
+            )
         );
         let (biceps, brachialis) = (MuscleId::BIClong.index(), MuscleId::BRA.index());
         assert!(active[biceps] > 0.05 && active[biceps] == active[brachialis]);
@@ -767,8 +856,9 @@ mod tests {
                             );
                             let pt = MuscleId::PT.index();
                             let (en, fn_) = (a.elbow_needed, a.forearm_needed);
-                            let estimate = a.allocate_in_sweeps(en, fn_, 1.0, 1)[pt];
-                            let balanced = a.allocate(en, fn_, 1.0)[pt];
+                            let none = ReliefShares::NONE;
+                            let estimate = a.allocate_in_sweeps(en, fn_, none, 1, 1.0)[pt];
+                            let balanced = a.allocate(en, fn_, none)[pt];
                             if estimate <= reserve - knee - ONE_SWEEP_MARGIN {
                                 checked += 1;
                                 assert!(
