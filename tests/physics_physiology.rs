@@ -11,7 +11,7 @@ use std::f64::consts::FRAC_PI_2;
 
 use activearm::model::delay_line::{Command, DelayLine};
 use activearm::model::stability::analyse;
-use activearm::model::{Arm, ControllerMode, Inputs, Parameters, State, MUSCLE_COUNT};
+use activearm::model::{Arm, ControllerMode, Inputs, MuscleId, Parameters, State, MUSCLE_COUNT};
 
 /// Peak-to-peak of `values`.
 fn peak_to_peak(values: &[f64]) -> f64 {
@@ -194,6 +194,53 @@ fn paper_mode_holds_a_start_that_takes_a_pid_output_to_its_bound() {
         forearm_drift <= 0.01,
         "the forearm moved {forearm_drift:.3e} rad from its start"
     );
+}
+
+/// Human mode (the default) behind a 50 ms delay at the three postures the
+/// stability grid missed until the pronator relief reached BRD and used
+/// PT's uncapped demand: elbow 2.2 rad, pronation +1 rad, (shoulder π/2, no
+/// payload, co-contraction 0 and 0.5) and (shoulder 0, 2 kg, co-contraction
+/// 0.5). The hold keeps PT below the voluntary command's soft limit, so the
+/// arm starts at rest: with PT at that limit (0.85) the forearm sagged
+/// 36 mrad in the first 50 ms and then swung at 4 Hz; with the relief on
+/// the capped demand only, PT stayed at full activation at the 2 kg pose.
+#[test]
+fn human_mode_holds_a_pronated_forearm_at_full_flexion_behind_a_long_delay() {
+    let pt = MuscleId::PT.index();
+    for (shoulder, payload, cocontraction) in [
+        (FRAC_PI_2, 0.0, 0.0),
+        (FRAC_PI_2, 0.0, 0.5),
+        (0.0, 2.0, 0.5),
+    ] {
+        let mut p = Parameters::default();
+        p.neural_delay = 0.05;
+        p.elbow_angle_start = 2.2;
+        p.forearm_angle_start = 1.0;
+        p.hand_payload_mass = payload;
+        let inputs = Inputs {
+            cocontraction,
+            shoulder_flexion: shoulder,
+            ..Inputs::holding(2.2, 1.0)
+        };
+        let mut arm = Arm::initialized(p, inputs, 0.0).expect("valid set-up");
+        let start_pt = arm.outputs().activation[pt];
+        assert!(
+            start_pt < 0.75,
+            "PT holds at {start_pt:.3} (shoulder {shoulder}, {payload} kg, co-contraction {cocontraction})"
+        );
+        let mut drift: f64 = 0.0;
+        for _ in 0..1500 {
+            arm.advance(1e-3).expect("finite step");
+            let o = arm.outputs();
+            drift = drift
+                .max((o.elbow_angle - 2.2).abs())
+                .max((o.forearm_angle - 1.0).abs());
+        }
+        assert!(
+            drift <= 1e-4,
+            "the angles moved {drift:.3e} rad (shoulder {shoulder}, {payload} kg, co-contraction {cocontraction})"
+        );
+    }
 }
 
 // ------------------------------------------------------------------ latency

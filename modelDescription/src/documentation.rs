@@ -927,11 +927,11 @@ fn anthropometry_section() -> Section {
 }
 
 /// The validation summary. NOT computed by this crate: the figures are
-/// copied by hand from README.md's "Status" section as of commit 8370946
+/// copied by hand from README.md's "Status" section as of commit dd8d589
 /// (`bash scripts/report.sh` and the examples on the code it describes).
 /// Update them together with the README.
 pub const VALIDATION: Validation = Validation {
-    provenance: "Figures copied from README.md's Status section as of commit 8370946, not \
+    provenance: "Figures copied from README.md's Status section as of commit dd8d589, not \
                  computed when this page was generated; the default configuration (human \
                  mode, activation dynamics, 25 ms delay) unless said otherwise.",
     met: &[
@@ -952,7 +952,7 @@ pub const VALIDATION: Validation = Validation {
          and 0.082 rad braced.",
         "Body sizes (human mode, nothing tuned on them): 50th and 95th percentile male meet \
          every target (333/333 and 131/131).",
-        "Stability: human mode holds 486, 486 and 483 of 486 postures (elbow, pronation, \
+        "Stability: human mode holds all 486 postures (elbow, pronation, \
          shoulder, payload, co-contraction) at 15, 25 and 50 ms delay; every posture not \
          held in any mode is warned about at initialization.",
         "Solver: at the default step the first condition of every human-mode validation \
@@ -968,10 +968,9 @@ pub const VALIDATION: Validation = Validation {
          (0.14 at rest) from the biceps. With its two additions and no physiology it takes \
          0.52 s with saturated biceps and triceps; with physiological settings 0.518 s from \
          0.2 rad (0.72-1.19 s from other starts and payloads), pronation deviating 0.60 rad.",
-        "Stability grid: human mode misses 3 postures at 50 ms delay (elbow 2.2 rad, \
-         pronation +1 rad: PT holding beyond its reserve); the paper's \
-         controller behind physiology holds 475/478/471 (literal) and 484/485/482 (with its \
-         additions) of 486 at 15/25/50 ms. Every posture not held is warned about.",
+        "Stability grid: the paper's controller behind physiology holds 475/478/471 \
+         (literal) and 484/485/482 (with its additions) of 486 postures at 15/25/50 ms. \
+         Every posture not held is warned about.",
         "5th percentile female: 330/333 in sample, 129/131 out of sample. Missed: relaxed \
          stiffness 8.0 N.m/rad (target 10-100) and its decay; the \
          1 kg drop with 0.5 kg at shoulder 0.5 rad recovers in 1.21 s (limit 1 s).",

@@ -734,7 +734,7 @@ impl Arm {
         // held the load would, rather than restarting it from 0 (which let
         // a hold at the bound collapse once the delay had passed). Human
         // mode keeps the restart from 0, a choice made on the stability
-        // grid (486/486/483 postures held, against 485/485/484 with the
+        // grid (then 486/486/483 postures held, against 485/485/484 with the
         // bound kept): its feedback acts on the internal model's angle,
         // which does not hold the start posture where the voluntary command
         // bends at its soft limit (there `settle` is not a fixed point), and
