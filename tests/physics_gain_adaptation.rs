@@ -369,3 +369,58 @@ fn a_hold_that_would_grow_under_a_vehicle_load_is_warned_about() {
     }
     assert_eq!(braced.initialize_allowing_instability(), fmi2Status::fmi2OK);
 }
+
+/// Peak-to-peak (elbow, pronation; rad) after 1.5 s of an arm held at its
+/// start posture, perturbed at 0.1 s by the stability grid's pulse (a
+/// 0.5 N·m flexing hand moment for 20 ms), stepped as the grid does (5 ms).
+fn swing_after_the_grids_pulse(mut arm: Arm) -> (f64, f64) {
+    let (mut elbow, mut forearm) = (
+        (f64::INFINITY, f64::NEG_INFINITY),
+        (f64::INFINITY, f64::NEG_INFINITY),
+    );
+    for k in 0..500 {
+        let t = k as f64 * 0.005;
+        let mut inputs = *arm.inputs();
+        inputs.hand_moment[1] = if (0.1 - 1e-9..0.12 - 1e-9).contains(&t) {
+            -0.5
+        } else {
+            0.0
+        };
+        arm.set_inputs(inputs).unwrap();
+        arm.advance(0.005).unwrap();
+        if t + 0.005 > 1.5 {
+            let o = arm.outputs();
+            elbow = (elbow.0.min(o.elbow_angle), elbow.1.max(o.elbow_angle));
+            forearm = (
+                forearm.0.min(o.forearm_angle),
+                forearm.1.max(o.forearm_angle),
+            );
+        }
+    }
+    (elbow.1 - elbow.0, forearm.1 - forearm.0)
+}
+
+/// Paper mode with its additions behind a 15 ms delay, elbow 0.6 rad,
+/// forearm supinated 1 rad: at rest the elbow PID's output is 3e-4, so the
+/// triceps' command sits at its clamp and PT's below it. The exact
+/// linearisation left them out of the loop and called the adapted gains
+/// stable (−0.30 1/s), but the grid's pulse grew into a 5 Hz swing of
+/// 0.17 rad. Seen also through the clamps' describing functions, the
+/// search picks gains that hold.
+#[test]
+fn paper_mode_gains_hold_where_a_muscle_rests_at_its_clamp() {
+    let mut p = Parameters::default();
+    p.controller_mode = activearm::model::ControllerMode::Paper;
+    p.activation_dynamics_enabled = true;
+    p.neural_delay = 0.015;
+    p.elbow_angle_start = 0.6;
+    p.forearm_angle_start = -1.0;
+    let arm = Arm::initialized(p, Inputs::holding(0.6, -1.0), 0.0).unwrap();
+    let growth = arm.feedback_scale().growth_rate;
+    assert!(growth < 0.0, "the chosen gains grow at {growth}");
+    let (elbow, forearm) = swing_after_the_grids_pulse(arm);
+    assert!(
+        elbow <= 0.005 && forearm <= 0.005,
+        "peak-to-peak after 1.5 s: elbow {elbow:.4}, pronation {forearm:.4} rad"
+    );
+}

@@ -7,8 +7,8 @@ use serde::{Deserialize, Serialize};
 use super::activation::{activation_rate, excitation_for};
 use super::controller::voluntary::TARGET_FILTER_TIME;
 use super::controller::{
-    desired_acceleration, excitations, pid_output, planned_acceleration, soft_limit,
-    target_velocity, Allocation, DesiredMotion, PidOutput, ServoInput,
+    describing_excitations, desired_acceleration, excitations, pid_output, planned_acceleration,
+    soft_limit, target_velocity, Allocation, DesiredMotion, PidOutput, ServoInput,
 };
 use super::delay_line::{Command, DelayLine, StageKey};
 use super::dynamics::{forearm_axis, gravity_energy, kinetic_energy};
@@ -340,6 +340,10 @@ pub struct Arm {
     /// The rates at the end of the last internal step, evaluated for its
     /// error estimate; the next step starts there and reuses them.
     end_evaluation: Option<EndEvaluation>,
+    /// Amplitude (of a muscle's command, 0–1) at which the stability
+    /// analysis sees the excitation clamps (0: the exact clamps; see
+    /// [`crate::model::controller::muscle_roles::describing_excitations`]).
+    clamp_amplitude: f64,
 }
 
 /// What [`Arm::substeps_from`] gives: the state at the end, the last
@@ -389,6 +393,7 @@ impl Arm {
             step_stiffness: StepStiffness::NONE,
             outputs: OnceCell::new(),
             end_evaluation: None,
+            clamp_amplitude: 0.0,
         };
         arm.settle();
         arm.check_finite()?;
@@ -1053,6 +1058,14 @@ impl Arm {
         self.time
     }
 
+    /// The arm as the stability analysis linearises it: the excitation
+    /// clamps seen at the command amplitude `amplitude` (0: exact).
+    pub(crate) fn with_clamp_amplitude(mut self, amplitude: f64) -> Arm {
+        self.clamp_amplitude = amplitude;
+        self.end_evaluation = None;
+        self
+    }
+
     /// The delay line (the commands of the last neural delay).
     pub fn delay_line(&self) -> &DelayLine {
         &self.delay_line
@@ -1715,6 +1728,12 @@ impl Arm {
         rate.elbow_filtered_error = elbow_pid.filtered_error_rate;
         rate.forearm_filtered_error = forearm_pid.filtered_error_rate;
         let feedback = match p.controller_mode {
+            ControllerMode::Paper if self.clamp_amplitude > 0.0 => describing_excitations(
+                elbow_pid.output,
+                forearm_pid.output,
+                self.inputs.cocontraction,
+                self.clamp_amplitude,
+            ),
             ControllerMode::Paper => excitations(
                 elbow_pid.output,
                 forearm_pid.output,

@@ -11,7 +11,9 @@
 //! simulations over the posture grid check the same configurations in
 //! full). The joints' Coulomb friction is left out: its slope at rest is a
 //! stiction that holds only micro-motions, and keeping it would hide an
-//! oscillation of visible size.
+//! oscillation of visible size. In paper mode the excitation clamps are
+//! also seen as oscillations of a few amplitudes see them (describing
+//! functions), and the least stable result counts ([`analyse`]).
 
 use nalgebra::DMatrix;
 
@@ -19,9 +21,22 @@ use super::arm::Arm;
 use super::delay_line::{Command, DelayLine, COMMAND_SIZE};
 use super::joint::PassiveJoint;
 use super::matrix_exponential;
+use super::parameters::ControllerMode;
 
 /// Stages of the delay's approximation in the analysis.
 pub const DELAY_STAGES: usize = 8;
+/// Amplitudes (of a muscle's command, 0–1) of the oscillations at which
+/// paper mode's analysis also linearises the excitation clamps ([`analyse`]):
+/// about the command swing of an oscillation at the stability grid's limit
+/// of visibility (0.005 rad peak to peak, with the feedback gains scaled for
+/// a physiological delay) and of one several times larger. Chosen on the
+/// stability grid (in sample): the exact analysis alone held 475/478/471
+/// (literal) and 484/485/482 (with the additions) postures of 486 at
+/// 15/25/50 ms; adding 0.01 alone, 477/478/471 and 485/485/482; adding
+/// both of these, 478/478/471 and 485/485/483, none lost. A single
+/// amplitude instead of the exact analysis gained at one delay and lost at
+/// another (0.005: 475/478/470 and 485/485/481).
+pub const DESCRIBING_AMPLITUDES: [f64; 2] = [0.005, 0.03];
 /// Relative size of the finite-difference perturbations.
 const PERTURBATION: f64 = 1.0e-6;
 /// Step (s) whose exponential is squared, and the number of squarings:
@@ -54,7 +69,16 @@ impl Stability {
 /// rest with the delay line settled (as [`Arm::new`] leaves it): the system
 /// matrix over the live state and the delay chain's stages.
 pub fn linearised_system(arm: &Arm) -> DMatrix<f64> {
-    let mut arm = arm.clone();
+    linearised_system_at(arm, 0.0)
+}
+
+/// [`linearised_system`] with paper mode's excitation clamps seen by an
+/// oscillation of the muscle commands with amplitude `amplitude` (0: the
+/// exact clamps; see [`describing_excitations`]).
+///
+/// [`describing_excitations`]: crate::model::controller::describing_excitations
+pub fn linearised_system_at(arm: &Arm, amplitude: f64) -> DMatrix<f64> {
+    let mut arm = arm.clone().with_clamp_amplitude(amplitude);
     let frictionless = |joint: &PassiveJoint| PassiveJoint {
         friction_moment: 0.0,
         ..*joint
@@ -161,9 +185,39 @@ pub fn central_jacobian(x0: &[f64], relative: f64, f: impl Fn(&[f64]) -> Vec<f64
 }
 
 /// The stability of `arm`'s closed loop at its current (settled) state.
+///
+/// In paper mode the least stable of the exact linearisation and those at
+/// [`DESCRIBING_AMPLITUDES`]: the paper's role split clamps each muscle's
+/// command at 0, and at rest a muscle's command often lies just beyond a
+/// clamp (a group whose PID output is near 0, PT below 0 where the forearm
+/// PID supinates). The exact slopes leave such a muscle out of the loop (or
+/// count one just inside fully), so an oscillation of visible size, which
+/// switches it in for part of every swing, can grow where the exact
+/// linearisation decays: paper mode with the additions at elbow 0.6 rad,
+/// supinated 1 rad, 15 ms delay decayed at 0.30 1/s by the exact analysis,
+/// but the grid's 0.5 N·m pulse grew into a 5 Hz swing of 0.17 rad (a
+/// tenth of that pulse decayed). Human mode keeps the exact analysis alone:
+/// with it, its grid holds every posture.
 pub fn analyse(arm: &Arm) -> Stability {
-    let system = without_constant_states(linearised_system(arm));
-    growth_of(&system)
+    let amplitudes: &[f64] = if arm.parameters().controller_mode == ControllerMode::Paper {
+        &DESCRIBING_AMPLITUDES
+    } else {
+        &[]
+    };
+    let mut worst = growth_of(&without_constant_states(linearised_system(arm)));
+    if worst.growth_rate.is_nan() {
+        return worst;
+    }
+    for &amplitude in amplitudes {
+        let growth = growth_of(&without_constant_states(linearised_system_at(
+            arm, amplitude,
+        )));
+        if growth.growth_rate.is_nan() {
+            return Stability::UNKNOWN;
+        }
+        worst.growth_rate = worst.growth_rate.max(growth.growth_rate);
+    }
+    worst
 }
 
 /// The system without the states whose rates are identically zero (parts a

@@ -10,7 +10,7 @@ pub mod pid;
 pub mod voluntary;
 
 pub use internal_model::{Allocation, DesiredMotion};
-pub use muscle_roles::{excitations, MUSCLE_ROLES};
+pub use muscle_roles::{describing_excitations, excitations, MUSCLE_ROLES};
 pub use pid::{pid_output, PidOptions, PidOutput};
 pub use voluntary::{
     desired_acceleration, planned_acceleration, soft_limit, target_velocity, ServoGains, ServoInput,
