@@ -927,11 +927,11 @@ fn anthropometry_section() -> Section {
 }
 
 /// The validation summary. NOT computed by this crate: the figures are
-/// copied by hand from README.md's "Status" section as of commit dd8d589
+/// copied by hand from README.md's "Status" section as of commit f0f94e0
 /// (`bash scripts/report.sh` and the examples on the code it describes).
 /// Update them together with the README.
 pub const VALIDATION: Validation = Validation {
-    provenance: "Figures copied from README.md's Status section as of commit dd8d589, not \
+    provenance: "Figures copied from README.md's Status section as of commit f0f94e0, not \
                  computed when this page was generated; the default configuration (human \
                  mode, activation dynamics, 25 ms delay) unless said otherwise.",
     met: &[
@@ -968,8 +968,8 @@ pub const VALIDATION: Validation = Validation {
          (0.14 at rest) from the biceps. With its two additions and no physiology it takes \
          0.52 s with saturated biceps and triceps; with physiological settings 0.518 s from \
          0.2 rad (0.72-1.19 s from other starts and payloads), pronation deviating 0.60 rad.",
-        "Stability grid: the paper's controller behind physiology holds 475/478/471 \
-         (literal) and 484/485/482 (with its additions) of 486 postures at 15/25/50 ms. \
+        "Stability grid: the paper's controller behind physiology holds 478/478/471 \
+         (literal) and 485/485/483 (with its additions) of 486 postures at 15/25/50 ms. \
          Every posture not held is warned about.",
         "5th percentile female: 330/333 in sample, 129/131 out of sample. Missed: relaxed \
          stiffness 8.0 N.m/rad (target 10-100) and its decay; the \
