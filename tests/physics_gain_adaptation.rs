@@ -424,3 +424,48 @@ fn paper_mode_gains_hold_where_a_muscle_rests_at_its_clamp() {
         "peak-to-peak after 1.5 s: elbow {elbow:.4}, pronation {forearm:.4} rad"
     );
 }
+
+/// Paper mode behind physiology (activation dynamics, 25 ms delay), started
+/// at 0.3 rad: its gains are adapted for the start (decaying there), but
+/// holding 1.2 rad with them grows at about 14 1/s, and a specified angle
+/// there oscillates (the paper's two-positions scenario). Initialization
+/// warns, naming the angles. Human mode at the same start holds the range
+/// and gets no such warning.
+#[test]
+fn paper_mode_warns_where_its_gains_cannot_hold_another_elbow_angle() {
+    let range_warning = [
+        "fmi2ExitInitializationMode",
+        "holding elbow angles of",
+        "will oscillate",
+    ];
+    let paper = Fmu::new();
+    assert_eq!(paper.set_integer("controller.mode", 1), fmi2Status::fmi2OK);
+    for name in ["elbow.angle_start", "elbow.target"] {
+        assert_eq!(paper.set_real(name, 0.3), fmi2Status::fmi2OK, "{name}");
+    }
+    assert_eq!(
+        paper.initialize_allowing_instability(),
+        fmi2Status::fmi2Warning
+    );
+    let warned = paper
+        .log
+        .entries()
+        .into_iter()
+        .find(|e| range_warning.iter().all(|part| e.message.contains(part)));
+    let message = warned.map(|e| e.message).unwrap_or_default();
+    assert!(message.contains("1.2"), "{:?}", paper.log.entries());
+    assert!(
+        !message.contains("0.2,"),
+        "the start's neighbour decays: {message}"
+    );
+    let human = Fmu::new();
+    for name in ["elbow.angle_start", "elbow.target"] {
+        assert_eq!(human.set_real(name, 0.3), fmi2Status::fmi2OK, "{name}");
+    }
+    human.initialize_allowing_instability();
+    assert!(
+        !human.log.has(fmi2Status::fmi2Warning, &range_warning),
+        "{:?}",
+        human.log.entries()
+    );
+}

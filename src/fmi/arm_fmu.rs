@@ -204,6 +204,56 @@ impl ArmFmu {
         ))
     }
 
+    /// In paper mode, a warning when holding another elbow angle of the
+    /// range with the gains in force (chosen for the start posture) would be
+    /// unstable: a specified angle there oscillates, which the start's
+    /// analysis cannot tell. Human mode's feedback acts on the internal
+    /// model's error and holds the whole range with one set of gains (the
+    /// stability grid), so it is not analysed again there.
+    fn elbow_range_message(arm: &Arm) -> Option<String> {
+        let p = arm.parameters();
+        if p.controller_mode != crate::model::ControllerMode::Paper {
+            return None;
+        }
+        let growing: Vec<(f64, f64)> = arm
+            .growth_over_elbow_range()
+            .into_iter()
+            .filter(|(_, growth)| *growth > 0.0)
+            .collect();
+        if growing.is_empty() {
+            return None;
+        }
+        let angles: Vec<String> = growing
+            .iter()
+            .map(|(elbow, _)| format!("{elbow}"))
+            .collect();
+        let worst = growing
+            .iter()
+            .map(|(_, g)| *g)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let scale = arm.feedback_scale();
+        Some(format!(
+            "fmi2ExitInitializationMode: with the feedback gains pid.elbow.kp/ki/kd and \
+             pid.forearm.kp/ki/kd in force{}, which are analysed at the start posture \
+             (elbow.angle_start = {}), the linearised closed loop holding elbow angles of \
+             {} rad (forearm.angle_start = {}, the start inputs) grows, at up to {:.3} 1/s \
+             (neural_delay = {} s, activation_dynamics.enabled = {}): a specified elbow angle \
+             there will oscillate. Lower the gains or the neural delay, or use \
+             controller.mode = human, whose feedback holds the whole range.",
+            if scale.is_given() {
+                String::new()
+            } else {
+                format!(" ({}, controller.adapt_gains)", scale.describe())
+            },
+            p.elbow_angle_start,
+            angles.join(", "),
+            p.forearm_angle_start,
+            worst,
+            p.neural_delay,
+            p.activation_dynamics_enabled
+        ))
+    }
+
     /// The model in the states that have one.
     pub(super) fn arm(&self) -> Result<&Arm, String> {
         self.arm
@@ -255,6 +305,13 @@ impl ArmFmu {
             None => fmi2Status::fmi2OK,
         };
         let status = match Self::fore_aft_message(&arm) {
+            Some(message) => {
+                logger.warning(fmi2Status::fmi2Warning, &message);
+                fmi2Status::fmi2Warning
+            }
+            None => status,
+        };
+        let status = match Self::elbow_range_message(&arm) {
             Some(message) => {
                 logger.warning(fmi2Status::fmi2Warning, &message);
                 fmi2Status::fmi2Warning

@@ -153,6 +153,10 @@ const PLAN_PASSES: usize = 2;
 /// step stiffness is probed: mid-range, and flexed in supination, where
 /// neither pronation muscle group saturates.
 const STIFFNESS_PROBES: [(f64, f64); 2] = [(1.2, 0.0), (0.4, -1.0)];
+/// Elbow angles (rad) at which [`Arm::growth_over_elbow_range`] analyses
+/// holds with the gains in force: the stability grid's range of elbow
+/// postures (0.2–2.2 rad), in 0.5 rad steps.
+pub const RANGE_ELBOW_ANGLES: [f64; 5] = [0.2, 0.7, 1.2, 1.7, 2.2];
 
 /// The physical constants of one arm, derived from its parameters (the
 /// muscles' paths taken with the upper arm hanging; the biarticular ones
@@ -580,6 +584,38 @@ impl Arm {
             self.start_time,
             self.feedback_scale,
         )
+    }
+
+    /// The growth rate (1/s) of the linearised loop holding each of
+    /// [`RANGE_ELBOW_ANGLES`] (at the start's pronation, under the start
+    /// inputs) with this arm's feedback gains, factors included: the gains
+    /// are chosen for the start posture, and where a host then specifies
+    /// another elbow angle the hold there is another loop (the muscles'
+    /// moment arms and capacity, gravity's slope). NaN where a hold fails
+    /// to settle. Paper mode behind a 25 ms delay, adapted at 0.3 rad, grows
+    /// at about 14 1/s holding 1.2 rad.
+    pub fn growth_over_elbow_range(&self) -> [(f64, f64); RANGE_ELBOW_ANGLES.len()] {
+        RANGE_ELBOW_ANGLES.map(|elbow| {
+            let parameters = Parameters {
+                elbow_angle_start: elbow,
+                ..self.parameters.clone()
+            };
+            let inputs = Inputs {
+                elbow_target: elbow,
+                forearm_target: self.parameters.forearm_angle_start,
+                ..self.inputs
+            };
+            let growth = match Arm::with_feedback_scale(
+                parameters,
+                inputs,
+                self.start_time,
+                self.feedback_scale,
+            ) {
+                Ok(held) => analyse(&held).growth_rate,
+                Err(_) => f64::NAN,
+            };
+            (elbow, growth)
+        })
     }
 
     /// The growth rate (1/s) holding `holding_inputs` with

@@ -207,6 +207,10 @@ impl Fmu {
         unsafe { fmi2SetBoolean(self.c, &vr(name), 1, &value) }
     }
 
+    pub fn set_integer(&self, name: &str, value: i32) -> fmi2Status {
+        unsafe { fmi2SetInteger(self.c, &vr(name), 1, &value) }
+    }
+
     pub fn get_real(&self, name: &str) -> f64 {
         let mut value = f64::NAN;
         let status = unsafe { fmi2GetReal(self.c, &vr(name), 1, &mut value) };
