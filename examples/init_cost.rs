@@ -43,5 +43,27 @@ fn main() {
             "Arm::initialized at elbow 1.2 rad, {name}: {:.2} ms each",
             each * 1e3
         );
+        if base.controller_mode == ControllerMode::Paper {
+            // The FMU's initialization adds paper mode's check of the
+            // elbow range with the chosen gains.
+            let arm = Arm::initialized(
+                Parameters {
+                    elbow_angle_start: 1.2,
+                    ..base.clone()
+                },
+                Inputs::holding(1.2, 0.0),
+                0.0,
+            )
+            .unwrap();
+            let clock = std::time::Instant::now();
+            let count = 10;
+            for _ in 0..count {
+                std::hint::black_box(arm.growth_over_elbow_range());
+            }
+            println!(
+                "  and its elbow-range check (fmi2ExitInitializationMode): {:.2} ms",
+                clock.elapsed().as_secs_f64() * 1e3 / f64::from(count)
+            );
+        }
     }
 }

@@ -23,7 +23,7 @@ use super::outputs::Outputs;
 use super::parameters::{ranges, ControllerMode, Parameters};
 use super::reaction::{elbow_reaction, ForearmMotion};
 use super::segments::SegmentInertia;
-use super::stability::analyse;
+use super::stability::{analyse, analyse_below};
 use super::state::State;
 use super::step_stiffness::{self, StepStiffness};
 use super::upper_arm::UpperArmMotion;
@@ -435,8 +435,14 @@ impl Arm {
             return Ok(arm);
         }
         let mut arm = Arm::new(parameters.clone(), holding_inputs, start_time)?;
-        let given = analyse(&arm).growth_rate;
         let required = required_decay_rate(&parameters);
+        // A loop that grows already is ranked by its exact growth: the
+        // describing functions (paper mode) are left out there, as they
+        // could only find it growing faster. (Not below the required decay:
+        // among loops that decay too slowly, the describing functions pick
+        // the one that holds; ranked by their exact decay, the grid lost
+        // the postures they had won.)
+        let given = analyse_below(&arm, 0.0).growth_rate;
         // Outside the paper's own configuration the hold must also decay
         // under a sustained 1 g braking ([`FORE_AFT_LOADS`]): the loaded
         // hold's loop can grow where the start's decays.
@@ -510,7 +516,7 @@ impl Arm {
                     };
                     arm.feedback_scale = candidate;
                     arm.settle();
-                    let growth = analyse(&arm).growth_rate;
+                    let growth = analyse_below(&arm, 0.0).growth_rate;
                     // The braking hold matters only where the start decays
                     // fast enough.
                     let braking = if growth < -required {

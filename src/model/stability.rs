@@ -199,13 +199,21 @@ pub fn central_jacobian(x0: &[f64], relative: f64, f: impl Fn(&[f64]) -> Vec<f64
 /// tenth of that pulse decayed). Human mode keeps the exact analysis alone:
 /// with it, its grid holds every posture.
 pub fn analyse(arm: &Arm) -> Stability {
+    analyse_below(arm, f64::INFINITY)
+}
+
+/// [`analyse`], but where the exact linearisation grows at `cutoff` (1/s)
+/// or faster its result alone: the describing functions can only find the
+/// loop less stable, so a caller that rejects such a loop anyway (the gain
+/// search, below its required decay) need not pay for them.
+pub fn analyse_below(arm: &Arm, cutoff: f64) -> Stability {
     let amplitudes: &[f64] = if arm.parameters().controller_mode == ControllerMode::Paper {
         &DESCRIBING_AMPLITUDES
     } else {
         &[]
     };
     let mut worst = growth_of(&without_constant_states(linearised_system(arm)));
-    if worst.growth_rate.is_nan() {
+    if worst.growth_rate.is_nan() || worst.growth_rate >= cutoff {
         return worst;
     }
     for &amplitude in amplitudes {
