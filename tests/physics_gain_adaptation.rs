@@ -453,11 +453,20 @@ fn paper_mode_warns_where_its_gains_cannot_hold_another_elbow_angle() {
         .into_iter()
         .find(|e| range_warning.iter().all(|part| e.message.contains(part)));
     let message = warned.map(|e| e.message).unwrap_or_default();
-    assert!(message.contains("1.2"), "{:?}", paper.log.entries());
+    // The angles named: the list between "holding elbow angles of " and
+    // " rad".
+    let named: Vec<f64> = message
+        .split("holding elbow angles of ")
+        .nth(1)
+        .and_then(|rest| rest.split(" rad").next())
+        .map(|list| list.split(", ").map(|a| a.parse().unwrap()).collect())
+        .unwrap_or_default();
+    assert!(named.contains(&1.2), "{:?}", paper.log.entries());
     assert!(
-        !message.contains("0.2,"),
+        !named.contains(&0.2),
         "the start's neighbour decays: {message}"
     );
+
     let human = Fmu::new();
     for name in ["elbow.angle_start", "elbow.target"] {
         assert_eq!(human.set_real(name, 0.3), fmi2Status::fmi2OK, "{name}");

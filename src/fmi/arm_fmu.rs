@@ -211,22 +211,54 @@ impl ArmFmu {
     /// model's error and holds the whole range with one set of gains (the
     /// stability grid), so it is not analysed again there.
     fn elbow_range_message(arm: &Arm) -> Option<String> {
+        /// Growth rates (1/s) up to this are a neutral mode, as in the
+        /// stability grid's analysis (`examples/stability_grid.rs`): a
+        /// saturated muscle's integral that no longer acts, no oscillation.
+        const NEUTRAL_GROWTH: f64 = 1e-3;
         let p = arm.parameters();
         if p.controller_mode != crate::model::ControllerMode::Paper {
             return None;
         }
-        let growing: Vec<(f64, f64)> = arm
+        // Angles other than the start's, whose analysis is reported on its
+        // own.
+        let others: Vec<(f64, f64)> = arm
             .growth_over_elbow_range()
             .into_iter()
-            .filter(|(_, growth)| *growth > 0.0)
+            .filter(|(elbow, _)| (elbow - p.elbow_angle_start).abs() > 1e-9)
             .collect();
-        if growing.is_empty() {
-            return None;
-        }
-        let angles: Vec<String> = growing
+        let list = |angles: &[(f64, f64)]| -> String {
+            angles
+                .iter()
+                .map(|(elbow, _)| format!("{elbow}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let growing: Vec<(f64, f64)> = others
             .iter()
-            .map(|(elbow, _)| format!("{elbow}"))
+            .copied()
+            .filter(|(_, growth)| *growth > NEUTRAL_GROWTH)
             .collect();
+        let failed: Vec<(f64, f64)> = others
+            .iter()
+            .copied()
+            .filter(|(_, growth)| growth.is_nan())
+            .collect();
+        let not_analysed = if failed.is_empty() {
+            String::new()
+        } else {
+            format!(
+                "; the holds at {} rad could not be analysed (they do not settle)",
+                list(&failed)
+            )
+        };
+        if growing.is_empty() {
+            return (!failed.is_empty()).then(|| {
+                format!(
+                    "fmi2ExitInitializationMode: paper mode's check of the elbow range with \
+                     the gains in force is incomplete{not_analysed}"
+                )
+            });
+        }
         let worst = growing
             .iter()
             .map(|(_, g)| *g)
@@ -238,7 +270,7 @@ impl ArmFmu {
              (elbow.angle_start = {}), the linearised closed loop holding elbow angles of \
              {} rad (forearm.angle_start = {}, the start inputs) grows, at up to {:.3} 1/s \
              (neural_delay = {} s, activation_dynamics.enabled = {}): a specified elbow angle \
-             there will oscillate. Lower the gains or the neural delay, or use \
+             there will oscillate{not_analysed}. Lower the gains or the neural delay, or use \
              controller.mode = human, whose feedback holds the whole range.",
             if scale.is_given() {
                 String::new()
@@ -246,7 +278,7 @@ impl ArmFmu {
                 format!(" ({}, controller.adapt_gains)", scale.describe())
             },
             p.elbow_angle_start,
-            angles.join(", "),
+            list(&growing),
             p.forearm_angle_start,
             worst,
             p.neural_delay,

@@ -344,10 +344,11 @@ pub struct Arm {
     /// The rates at the end of the last internal step, evaluated for its
     /// error estimate; the next step starts there and reuses them.
     end_evaluation: Option<EndEvaluation>,
-    /// Amplitude (of a muscle's command, 0–1) at which the stability
-    /// analysis sees the excitation clamps (0: the exact clamps; see
+    /// Amplitude (of an oscillation of a muscle's command, 0–1) at which
+    /// the stability analysis sees the excitation clamps (0: the exact
+    /// clamps; see
     /// [`crate::model::controller::muscle_roles::describing_excitations`]).
-    clamp_amplitude: f64,
+    describing_amplitude: f64,
 }
 
 /// What [`Arm::substeps_from`] gives: the state at the end, the last
@@ -397,7 +398,7 @@ impl Arm {
             step_stiffness: StepStiffness::NONE,
             outputs: OnceCell::new(),
             end_evaluation: None,
-            clamp_amplitude: 0.0,
+            describing_amplitude: 0.0,
         };
         arm.settle();
         arm.check_finite()?;
@@ -436,12 +437,14 @@ impl Arm {
         }
         let mut arm = Arm::new(parameters.clone(), holding_inputs, start_time)?;
         let required = required_decay_rate(&parameters);
-        // A loop that grows already is ranked by its exact growth: the
-        // describing functions (paper mode) are left out there, as they
-        // could only find it growing faster. (Not below the required decay:
-        // among loops that decay too slowly, the describing functions pick
-        // the one that holds; ranked by their exact decay, the grid lost
-        // the postures they had won.)
+        // A loop that grows already is ranked by its exact growth, a lower
+        // bound of the full analysis's (in the same tier as those that
+        // decay too slowly by the full analysis): the describing functions
+        // (paper mode) are left out there, as they could only find it
+        // growing faster. (Not below the required decay: among loops that
+        // decay too slowly, the describing functions pick the one that
+        // holds; ranked by their exact decay, the grid lost the postures
+        // they had won.) What is reported is the full analysis (below).
         let given = analyse_below(&arm, 0.0).growth_rate;
         // Outside the paper's own configuration the hold must also decay
         // under a sustained 1 g braking ([`FORE_AFT_LOADS`]): the loaded
@@ -548,6 +551,19 @@ impl Arm {
             search(&mut factors.iter().map(|f| (factor(f), forearm)), &mut best);
             let elbow = best.elbow;
             search(&mut factors.iter().map(|f| (elbow, factor(f))), &mut best);
+        }
+        // Growth rates ranked by the exact analysis alone (they grow) are
+        // reported by the full one.
+        let mut full_growth = |scale: FeedbackScale| {
+            arm.feedback_scale = scale;
+            arm.settle();
+            analyse(&arm).growth_rate
+        };
+        if best.given_growth_rate >= 0.0 {
+            best.given_growth_rate = full_growth(FeedbackScale::GIVEN);
+        }
+        if best.growth_rate >= 0.0 {
+            best.growth_rate = full_growth(best);
         }
         let mut arm = Arm::with_feedback_scale(parameters, inputs, start_time, best)?;
         // Both loads with the chosen gains (the braking one is known
@@ -1102,9 +1118,10 @@ impl Arm {
 
     /// The arm as the stability analysis linearises it: the excitation
     /// clamps seen at the command amplitude `amplitude` (0: exact).
-    pub(crate) fn with_clamp_amplitude(mut self, amplitude: f64) -> Arm {
-        self.clamp_amplitude = amplitude;
+    pub(crate) fn with_describing_amplitude(mut self, amplitude: f64) -> Arm {
+        self.describing_amplitude = amplitude;
         self.end_evaluation = None;
+        self.invalidate_outputs();
         self
     }
 
@@ -1770,11 +1787,11 @@ impl Arm {
         rate.elbow_filtered_error = elbow_pid.filtered_error_rate;
         rate.forearm_filtered_error = forearm_pid.filtered_error_rate;
         let feedback = match p.controller_mode {
-            ControllerMode::Paper if self.clamp_amplitude > 0.0 => describing_excitations(
+            ControllerMode::Paper if self.describing_amplitude > 0.0 => describing_excitations(
                 elbow_pid.output,
                 forearm_pid.output,
                 self.inputs.cocontraction,
-                self.clamp_amplitude,
+                self.describing_amplitude,
             ),
             ControllerMode::Paper => excitations(
                 elbow_pid.output,

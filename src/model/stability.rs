@@ -12,8 +12,9 @@
 //! full). The joints' Coulomb friction is left out: its slope at rest is a
 //! stiction that holds only micro-motions, and keeping it would hide an
 //! oscillation of visible size. In paper mode the excitation clamps are
-//! also seen as oscillations of a few amplitudes see them (describing
-//! functions), and the least stable result counts ([`analyse`]).
+//! also linearised through their describing functions at a few
+//! oscillation amplitudes, and the least stable result counts
+//! ([`analyse`]).
 
 use nalgebra::DMatrix;
 
@@ -78,7 +79,7 @@ pub fn linearised_system(arm: &Arm) -> DMatrix<f64> {
 ///
 /// [`describing_excitations`]: crate::model::controller::describing_excitations
 pub fn linearised_system_at(arm: &Arm, amplitude: f64) -> DMatrix<f64> {
-    let mut arm = arm.clone().with_clamp_amplitude(amplitude);
+    let mut arm = arm.clone().with_describing_amplitude(amplitude);
     let frictionless = |joint: &PassiveJoint| PassiveJoint {
         friction_moment: 0.0,
         ..*joint

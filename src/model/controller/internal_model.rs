@@ -37,13 +37,14 @@ const CUT_BACK_REFINEMENTS: usize = 3;
 /// Sweeps of the elbow-group / pronation-corrector balance (at most).
 const BALANCE_SWEEPS: usize = 4;
 /// Width (of PT's active state, 0–1) below the reserve over which the
-/// biceps relief sets in ([`Allocation::relief_shares`]): PT's hold is bent
-/// smoothly toward the reserve (a model choice, as the co-contraction
+/// pronator relief sets in ([`Allocation::relief_shares`]): PT's hold is
+/// bent smoothly toward the reserve (a model choice, as the co-contraction
 /// reserve is).
-const BICEPS_RELIEF_KNEE: f64 = 0.1;
-/// What the biceps must be able to take off PT's hold (of its active
-/// state) for the full relief; below it the relief fades to none, so that
-/// it does not jump where that room vanishes ([`Allocation::relief_shares`]).
+const RELIEF_KNEE: f64 = 0.1;
+/// What a relief's muscles (the biceps, then BRD) must be able to take off
+/// PT's hold (of its active state) for the full relief; below it the
+/// relief fades to none, so that it does not jump where that room vanishes
+/// ([`Allocation::relief_shares`]).
 const RELIEF_FADE: f64 = 0.02;
 /// Margin (of PT's active state) by which the one-sweep estimate of PT's
 /// hold must lie below the relief's start to skip it
@@ -407,20 +408,23 @@ impl Allocation {
     /// share of the flexor group's level and the other flexors (BRA, BRD,
     /// PT) make up their elbow moment, as an effort-minimising allocation
     /// would. The share aims PT's hold at the limit's soft version (bent
-    /// toward it over [`BICEPS_RELIEF_KNEE`]), on the line through the holds
+    /// toward it over [`RELIEF_KNEE`]), on the line through the holds
     /// with full and with no biceps share (PT's total is nearly linear in
-    /// it; flatter where PT's total is capped at full activation, which
-    /// leaves PT above the aim); as far as the biceps can take PT down.
-    /// Where PT is still above the aim with no biceps share at all, BRD,
-    /// which supinates a pronated forearm too, is relieved the same way
-    /// (on the line through the holds with full and with no BRD share, the
-    /// biceps at theirs): only there, since BRD's elbow moment is large
-    /// beside its supination and the flexors' higher level that makes it
-    /// up raises PT's own flexion share, so relieving BRD first would have
-    /// kept PT higher at some poses. Each relief is scaled by how much its
-    /// muscles can take off PT, so that it fades where they cannot help (no
-    /// jump where that room vanishes), and BRD's starts where the biceps'
-    /// is used up, so the shares are continuous in the pose. The shares
+    /// it); as far as the biceps can take PT down. The lines are drawn
+    /// through PT's demand, not capped at full activation (capped, they are
+    /// flat wherever PT would exceed it, and the relief did nothing there).
+    /// Where that line leaves PT above the aim (no biceps share at all, or
+    /// a biceps relief faded because the biceps can take off little), BRD,
+    /// which supinates a pronated forearm too, is relieved the same way,
+    /// from that estimate of PT's hold on the line through it and the hold
+    /// with no BRD share (the biceps at theirs): only then, since BRD's
+    /// elbow moment is large beside its supination and the flexors' higher
+    /// level that makes it up raises PT's own flexion share, so relieving
+    /// BRD together with the biceps kept PT higher at some poses. Each
+    /// relief is scaled by how much its muscles can take off PT, so that it
+    /// fades where they cannot help (no jump where that room vanishes), and
+    /// BRD's starts from no relief where the biceps' line reaches the aim,
+    /// so the shares are continuous in the pose. The shares
     /// are 1, the paper's groups, where PT's hold is below the limit by the
     /// knee. They are set on the hold of the pose (no acceleration, no joint
     /// damping; the muscles' capacity as evaluated for `muscles`, at the
@@ -434,7 +438,7 @@ impl Allocation {
         pronator_limit: f64,
     ) -> ReliefShares {
         let pt = MuscleId::PT.index();
-        let knee = BICEPS_RELIEF_KNEE;
+        let knee = RELIEF_KNEE;
         let start = pronator_limit - knee;
         // PT's demand, not capped at full activation: capped, PT's hold is
         // flat in the shares wherever it would exceed full activation, and
@@ -820,7 +824,7 @@ mod tests {
         // rest and moving): wherever the one-sweep estimate of PT's hold
         // says "far from the limit", the balanced hold is below the
         // relief's start too, so skipping changes nothing.
-        let knee = BICEPS_RELIEF_KNEE;
+        let knee = RELIEF_KNEE;
         let mut checked = 0;
         for payload in [0.0, 1.0, 2.0] {
             let p = Parameters {
