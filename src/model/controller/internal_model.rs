@@ -797,6 +797,46 @@ mod tests {
     }
 
     #[test]
+    fn the_relief_shares_are_continuous_in_the_pose() {
+        // Along the pronation at full flexion (where both reliefs act, the
+        // biceps' used up and BRD's setting in), in steps of 1 mrad: no
+        // share and no active state jumps (the largest steps are 0.03 of a
+        // share and 0.008 of an active state; with BRD's relief aimed from
+        // PT's unrelieved hold instead of the biceps line's estimate, BRD's
+        // share jumps by 1 and an active state by 0.31 where it sets in).
+        for (shoulder, payload) in [(FRAC_PI_2, 0.0), (0.0, 2.0), (FRAC_PI_2, 2.0)] {
+            let mut previous: Option<(ReliefShares, [f64; MUSCLE_COUNT])> = None;
+            let (mut largest_share_step, mut largest_active_step) = (0.0_f64, 0.0_f64);
+            let mut reached_brd = false;
+            for k in 0..=600 {
+                let forearm = 0.6 + 1e-3 * k as f64;
+                let (allocation, active, _) = hold_allocation(2.2, forearm, shoulder, payload);
+                let shares = allocation.shares;
+                reached_brd |= shares.brachioradialis < 1.0;
+                if let Some((before, active_before)) = previous {
+                    largest_share_step = largest_share_step
+                        .max((shares.biceps - before.biceps).abs())
+                        .max((shares.brachioradialis - before.brachioradialis).abs());
+                    for m in 0..MUSCLE_COUNT {
+                        largest_active_step =
+                            largest_active_step.max((active[m] - active_before[m]).abs());
+                    }
+                }
+                previous = Some((shares, active));
+            }
+            assert!(
+                reached_brd,
+                "BRD's relief never acts (shoulder {shoulder}, {payload} kg)"
+            );
+            assert!(
+                largest_share_step < 0.1 && largest_active_step < 0.03,
+                "largest step per mrad: share {largest_share_step:.4}, active state \
+                 {largest_active_step:.4} (shoulder {shoulder}, {payload} kg)"
+            );
+        }
+    }
+
+    #[test]
     fn away_from_the_pronators_limit_the_biceps_keep_the_groups_level() {
         // At 90° and neutral pronation PT holds far below its reserve: the
         // allocation is the paper's groups' (the biceps at the flexors'
