@@ -4,7 +4,7 @@
 
 use fmi2::{Experiment, Logger};
 
-use crate::model::arm::required_decay_rate;
+use crate::model::arm::{required_decay_rate, FeedbackScale};
 use crate::model::{Arm, Inputs, Parameters, StepError};
 use fmi2::types::fmi2Status;
 
@@ -139,11 +139,7 @@ impl ArmFmu {
                      ({configuration}; wanted: {} 1/s): a perturbation \
                      takes about {:.1} s to fall to 1/20, so the hold may look like a slow \
                      oscillation. Lower the neural delay or change the gains{}.",
-                    if scale.is_given() {
-                        String::new()
-                    } else {
-                        format!(" ({}, controller.adapt_gains)", scale.describe())
-                    },
+                    adapted_factors(scale),
                     -scale.growth_rate,
                     required_decay_rate(p),
                     3.0 / -scale.growth_rate,
@@ -272,11 +268,7 @@ impl ArmFmu {
              (neural_delay = {} s, activation_dynamics.enabled = {}): a specified elbow angle \
              there will oscillate{not_analysed}. Lower the gains or the neural delay, or use \
              controller.mode = human, whose feedback holds the whole range.",
-            if scale.is_given() {
-                String::new()
-            } else {
-                format!(" ({}, controller.adapt_gains)", scale.describe())
-            },
+            adapted_factors(scale),
             p.elbow_angle_start,
             list(&growing),
             p.forearm_angle_start,
@@ -370,5 +362,15 @@ impl ArmFmu {
             }
             Err(e) => Err(e.to_string()),
         }
+    }
+}
+
+/// " (the factors, controller.adapt_gains)" where the adaptation changed the
+/// gains, for the messages that name the gains in force; empty otherwise.
+fn adapted_factors(scale: &FeedbackScale) -> String {
+    if scale.is_given() {
+        String::new()
+    } else {
+        format!(" ({}, controller.adapt_gains)", scale.describe())
     }
 }

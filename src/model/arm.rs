@@ -563,7 +563,12 @@ impl Arm {
             best.given_growth_rate = full_growth(FeedbackScale::GIVEN);
         }
         if best.growth_rate >= 0.0 {
-            best.growth_rate = full_growth(best);
+            // The given gains kept: their full analysis is the one above.
+            best.growth_rate = if best.is_given() {
+                best.given_growth_rate
+            } else {
+                full_growth(best)
+            };
         }
         let mut arm = Arm::with_feedback_scale(parameters, inputs, start_time, best)?;
         // Both loads with the chosen gains (the braking one is known
@@ -618,26 +623,29 @@ impl Arm {
     /// at about 14 1/s holding 1.2 rad.
     pub fn growth_over_elbow_range(&self) -> [(f64, f64); RANGE_ELBOW_ANGLES.len()] {
         RANGE_ELBOW_ANGLES.map(|elbow| {
-            let parameters = Parameters {
-                elbow_angle_start: elbow,
-                ..self.parameters.clone()
-            };
-            let inputs = Inputs {
-                elbow_target: elbow,
-                forearm_target: self.parameters.forearm_angle_start,
-                ..self.inputs
-            };
-            let growth = match Arm::with_feedback_scale(
-                parameters,
-                inputs,
-                self.start_time,
-                self.feedback_scale,
-            ) {
+            let growth = match self.holding(elbow, self.parameters.forearm_angle_start) {
                 Ok(held) => analyse(&held).growth_rate,
                 Err(_) => f64::NAN,
             };
             (elbow, growth)
         })
+    }
+
+    /// This arm's configuration and feedback gains (factors included),
+    /// started and settled holding (`elbow`, `forearm`) (rad) under the
+    /// start inputs, with the specified angles there.
+    fn holding(&self, elbow: f64, forearm: f64) -> Result<Arm, SetupError> {
+        let parameters = Parameters {
+            elbow_angle_start: elbow,
+            forearm_angle_start: forearm,
+            ..self.parameters.clone()
+        };
+        let inputs = Inputs {
+            elbow_target: elbow,
+            forearm_target: forearm,
+            ..self.inputs
+        };
+        Arm::with_feedback_scale(parameters, inputs, self.start_time, self.feedback_scale)
     }
 
     /// The growth rate (1/s) holding `holding_inputs` with
@@ -674,22 +682,7 @@ impl Arm {
         );
         let mut arms = Vec::with_capacity(1 + STIFFNESS_PROBES.len());
         for &(elbow, forearm) in std::iter::once(&start).chain(&STIFFNESS_PROBES) {
-            let parameters = Parameters {
-                elbow_angle_start: elbow,
-                forearm_angle_start: forearm,
-                ..self.parameters.clone()
-            };
-            let inputs = Inputs {
-                elbow_target: elbow,
-                forearm_target: forearm,
-                ..self.inputs
-            };
-            arms.push(Arm::with_feedback_scale(
-                parameters,
-                inputs,
-                self.start_time,
-                self.feedback_scale,
-            )?);
+            arms.push(self.holding(elbow, forearm)?);
         }
         let mut probes = Vec::with_capacity(2 * arms.len());
         for arm in &arms {
