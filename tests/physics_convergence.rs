@@ -183,6 +183,57 @@ fn the_paper_modes_bang_bang_pronation_step_is_accurate_at_the_default_step() {
     );
 }
 
+/// Paper mode with its additions behind physiology (activation dynamics,
+/// 25 ms neural delay: validation's `paper_physiological` mode), with
+/// `solver.error_control` as given: both angles every 1 ms of the
+/// two-positions scenario's first step (elbow 0.3 → 1.2 rad at 0.2 s) until
+/// 0.5 s, with internal steps of `step`.
+fn delayed_paper_step(step: f64, error_control: bool) -> (Vec<(f64, f64)>, usize) {
+    let mut p = Parameters::default();
+    p.controller_mode = ControllerMode::Paper;
+    p.activation_dynamics_enabled = true;
+    p.neural_delay = 0.025;
+    p.pid_derivative_filter = true;
+    p.pid_anti_windup = true;
+    p.solver_error_control = error_control;
+    p.solver_step_size = step;
+    p.elbow_angle_start = 0.3;
+    let mut arm = Arm::initialized(p, Inputs::holding(0.3, 0.0), 0.0).unwrap();
+    let substeps = arm.fixed_substeps();
+    arm.advance(0.2).unwrap();
+    arm.set_inputs(Inputs::holding(1.2, 0.0)).unwrap();
+    let mut angles = Vec::new();
+    while arm.time() < 0.5 - 1e-9 {
+        arm.advance(1e-3).unwrap();
+        let outputs = arm.outputs();
+        angles.push((outputs.elbow_angle, outputs.forearm_angle));
+    }
+    (angles, substeps)
+}
+
+#[test]
+fn paper_mode_behind_a_delay_is_accurate_at_the_default_step() {
+    // Behind a delay the sub-steps cannot follow a local error estimate
+    // (each RK4 stage receives what the same stage one delay earlier
+    // sent): paper mode, whose clamps put corners in its command, splits
+    // each 0.5 ms step into two. With plain steps (`solver.error_control`
+    // = false) it is 1.3e-5 rad off here (2.0e-5 off a 100x finer run in
+    // the scenario), split 2.9e-6; human mode, accurate at 0.5 ms, is not
+    // split.
+    let h = Parameters::default().solver_step_size;
+    let (reference, fine_substeps) = delayed_paper_step(h / 32.0, true);
+    let (angles, substeps) = delayed_paper_step(h, true);
+    let (plain_angles, plain_substeps) = delayed_paper_step(h, false);
+    let error = largest_difference(&angles, &reference);
+    let plain = largest_difference(&plain_angles, &reference);
+    eprintln!("delayed paper step: {error:.2e} rad off h/32 ({plain:.2e} with plain steps)");
+    assert_eq!((substeps, plain_substeps, fine_substeps), (2, 1, 1));
+    assert!(error < 1e-5, "delayed paper step: {error:.2e} rad off h/32");
+    assert!(plain > 1e-5, "with plain steps: {plain:.2e} rad off h/32");
+    let human = Arm::initialized(Parameters::default(), Inputs::holding(0.2, 0.0), 0.0).unwrap();
+    assert_eq!(human.fixed_substeps(), 1);
+}
+
 #[test]
 fn the_local_error_control_does_not_depend_on_how_a_host_splits_time() {
     // The sub-steps depend only on the anchor (its time, state and the

@@ -975,11 +975,10 @@ pub const VALIDATION: Validation = Validation {
         "5th percentile female: 330/333 in sample, 129/131 out of sample. Missed: relaxed \
          stiffness 8.0 N.m/rad (target 10-100) and its decay; the \
          1 kg drop with 0.5 kg at shoulder 0.5 rad recovers in 1.21 s (limit 1 s).",
-        "Solver accuracy of 1e-5 rad against a 100 times finer step: met in 37 of 40 \
-         (scenario, mode) runs, all ten of human mode and all of both paper modes without \
-         delay (their steps are sub-stepped where the local error estimate asks); missed by \
-         the paper's controller behind activation dynamics and delay in three runs (two \
-         positions 2.8e-5, two-DOF tracking 1.3e-5, fast flexion 1.2e-5 rad).",
+        "Solver accuracy of 1e-5 rad against a 100 times finer step: met in all 40 \
+         (scenario, mode) runs. Both paper modes without delay sub-step where the local \
+         error estimate asks; the paper's controller behind a delay runs sub-steps of at \
+         most 0.25 ms (worst 6.3e-6 rad; at 0.5 ms it missed three runs by up to 2.8e-5).",
         "Speed: at 1e-5 rad on both angles the default is about 5.4 times faster than the \
          equivalent MuJoCo model (with joint friction) in quiet interleaved runs (4.8 times \
          in one taken while the machine was slow): the 5 times asked hold with little \
@@ -1031,11 +1030,11 @@ const LIMITATIONS: &[&str] = &[
     "Paper mode, literal, reproduces the paper's movement but not its saturated biceps \
      (see Validation summary); the paper's controller behind physiological delays is \
      warned about at most postures.",
-    "Accuracy: the default step misses 1e-5 rad in 3 of 40 validation runs, all with \
-     the paper's controller behind activation dynamics and delay (a delay keeps the \
-     local error control off; a finer step does not reduce it steadily). Coarse steps are \
-     sub-stepped automatically, and without delay also where a step's local error \
-     estimate exceeds 1e-7 rad.",
+    "Accuracy: the default step meets 1e-5 rad in all 40 validation runs. Coarse steps \
+     are sub-stepped automatically; without delay also where a step's local error \
+     estimate exceeds 1e-7 rad, and the paper's controller behind a delay always in \
+     sub-steps of at most 0.25 ms (about twice the cost). A step on which the neural \
+     delay is no whole number of steps can lose this accuracy.",
     "Bracing is the input cocontraction, a level the host sets: the model does not decide \
      when or how strongly an occupant braces.",
     "The FMU runs only on the platforms of its binaries folder.",

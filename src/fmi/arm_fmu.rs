@@ -113,9 +113,9 @@ impl ArmFmu {
                 format!(
                     "fmi2ExitInitializationMode: the feedback gains {names} make the \
                      linearised closed loop at the start posture unstable ({configuration}): \
-                     perturbations grow at {:.3} 1/s{}; expect an oscillation. Lower the gains \
+                     perturbations grow at {} 1/s{}; expect an oscillation. Lower the gains \
                      or the neural delay{}.",
-                    scale.growth_rate,
+                    rate_text(scale.growth_rate),
                     if !scale.is_given() {
                         format!(" even with {} (controller.adapt_gains)", scale.describe())
                     } else {
@@ -135,12 +135,12 @@ impl ArmFmu {
                 fmi2Status::fmi2Warning,
                 format!(
                     "fmi2ExitInitializationMode: with the feedback gains {names}{} the \
-                     linearised closed loop at the start posture decays only at {:.3} 1/s \
+                     linearised closed loop at the start posture decays only at {} 1/s \
                      ({configuration}; wanted: {} 1/s): a perturbation \
                      takes about {:.1} s to fall to 1/20, so the hold may look like a slow \
                      oscillation. Lower the neural delay or change the gains{}.",
                     adapted_factors(scale),
-                    -scale.growth_rate,
+                    rate_text(-scale.growth_rate),
                     required_decay_rate(p),
                     3.0 / -scale.growth_rate,
                     if p.controller_adapt_gains {
@@ -156,11 +156,11 @@ impl ArmFmu {
                 format!(
                     "fmi2ExitInitializationMode: controller.adapt_gains scaled {names} \
                      ({}) for this configuration ({configuration}): the loop \
-                     at the start posture now decays at {:.3} 1/s (with the gains as given: \
-                     {:.3} 1/s)",
+                     at the start posture now decays at {} 1/s (with the gains as given: \
+                     {} 1/s)",
                     scale.describe(),
-                    -scale.growth_rate,
-                    -scale.given_growth_rate
+                    rate_text(-scale.growth_rate),
+                    rate_text(-scale.given_growth_rate)
                 ),
             ))
         } else {
@@ -178,7 +178,10 @@ impl ArmFmu {
             .zip(rates)
             .filter(|(_, rate)| *rate > 0.0)
             .map(|((name, sign), rate)| {
-                format!("{rate:.3} 1/s under a {name} (shoulder.acceleration.x {sign}9.81 m/s2)")
+                format!(
+                    "{} 1/s under a {name} (shoulder.acceleration.x {sign}9.81 m/s2)",
+                    rate_text(rate)
+                )
             })
             .collect();
         if growing.is_empty() {
@@ -264,7 +267,7 @@ impl ArmFmu {
             "fmi2ExitInitializationMode: with the feedback gains pid.elbow.kp/ki/kd and \
              pid.forearm.kp/ki/kd in force{}, which are analysed at the start posture \
              (elbow.angle_start = {}), the linearised closed loop holding elbow angles of \
-             {} rad (forearm.angle_start = {}, the start inputs) grows, at up to {:.3} 1/s \
+             {} rad (forearm.angle_start = {}, the start inputs) grows, at up to {} 1/s \
              (neural_delay = {} s, activation_dynamics.enabled = {}): a specified elbow angle \
              there will oscillate{not_analysed}. Lower the gains or the neural delay, or use \
              controller.mode = human, whose feedback holds the whole range.",
@@ -272,7 +275,7 @@ impl ArmFmu {
             p.elbow_angle_start,
             list(&growing),
             p.forearm_angle_start,
-            worst,
+            rate_text(worst),
             p.neural_delay,
             p.activation_dynamics_enabled
         ))
@@ -365,6 +368,17 @@ impl ArmFmu {
     }
 }
 
+/// A growth or decay rate (1/s) for a message: three decimals, or three
+/// significant digits where that would print a rate near zero as 0.000
+/// (a loop that grows at 3e-4 1/s is still unstable).
+fn rate_text(rate: f64) -> String {
+    if rate != 0.0 && rate.abs() < 0.1 {
+        format!("{rate:.2e}")
+    } else {
+        format!("{rate:.3}")
+    }
+}
+
 /// " (the factors, controller.adapt_gains)" where the adaptation changed the
 /// gains, for the messages that name the gains in force; empty otherwise.
 fn adapted_factors(scale: &FeedbackScale) -> String {
@@ -372,5 +386,19 @@ fn adapted_factors(scale: &FeedbackScale) -> String {
         String::new()
     } else {
         format!(" ({}, controller.adapt_gains)", scale.describe())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::rate_text;
+
+    #[test]
+    fn a_rate_near_zero_keeps_its_digits_in_a_message() {
+        assert_eq!(rate_text(3.2e-4), "3.20e-4");
+        assert_eq!(rate_text(-0.014), "-1.40e-2");
+        assert_eq!(rate_text(0.143), "0.143");
+        assert_eq!(rate_text(9.954), "9.954");
+        assert_eq!(rate_text(0.0), "0.000");
     }
 }

@@ -136,6 +136,17 @@ const MAX_SUBSTEPS: usize = step_stiffness::MAX_SUBSTEPS as usize;
 /// step): 1e-7 meets it in both paper modes without delay, where the
 /// paper's bang-bang control stops a 28 rad/s pronation within 5 ms.
 const MAX_LOCAL_ERROR: f64 = 1.0e-7;
+/// Widest RK4 sub-step (s) of paper mode behind a neural delay, with
+/// `solver.error_control`. The paper's PID puts corners in the command
+/// (its output clamp, the excitation clamps), where RK4 loses its order,
+/// and behind a delay the sub-steps cannot follow a local error estimate
+/// (each stage receives what the same stage of the step one delay earlier
+/// sent, so every step needs the same sub-steps): the sub-step is fixed
+/// instead. Chosen on the solver-accuracy runs (`validation.convergence`:
+/// at 0.5 ms paper + physiology missed 1e-5 rad in three of them, by up to
+/// 2.8e-5; at 0.25 ms its worst is 6.3e-6). Human mode meets 1e-5 rad at
+/// the default 0.5 ms step and is not split.
+const PAPER_DELAYED_MAX_SUBSTEP: f64 = 0.25e-3;
 /// Most sub-steps the local error control asks for (beyond those the
 /// stiffness needs).
 const MAX_ACCURACY_SUBSTEPS: usize = 16;
@@ -659,7 +670,7 @@ impl Arm {
     /// allocate (without delay nothing is recorded: see
     /// [`Arm::substeps_from`]); also after a restored snapshot.
     fn reserve_delay_line(&mut self) {
-        let substeps = self.step_stiffness.substeps as usize;
+        let substeps = self.fixed_substeps();
         self.delay_line
             .reserve(delay_line_capacity(&self.parameters) * substeps);
     }
@@ -790,10 +801,29 @@ impl Arm {
         }
     }
 
-    /// The sub-steps every internal step is split into (at least; the end
-    /// stops may ask for more).
+    /// The sub-steps this configuration needs for its stiffness (at least;
+    /// the end stops may ask for more).
     pub fn step_stiffness(&self) -> &StepStiffness {
         &self.step_stiffness
+    }
+
+    /// The sub-steps every internal step of `solver.step_size` is split
+    /// into at least: the stiffness count, and in paper mode behind a
+    /// neural delay with `solver.error_control` as many as keep each
+    /// sub-step within [`PAPER_DELAYED_MAX_SUBSTEP`].
+    pub fn fixed_substeps(&self) -> usize {
+        let stiffness = self.step_stiffness.substeps as usize;
+        let p = &self.parameters;
+        if p.controller_mode == ControllerMode::Paper
+            && p.neural_delay > 0.0
+            && p.solver_error_control
+        {
+            let accuracy =
+                ceil_beyond_rounding(p.solver_step_size / PAPER_DELAYED_MAX_SUBSTEP) as usize;
+            stiffness.max(accuracy.min(MAX_SUBSTEPS))
+        } else {
+            stiffness
+        }
     }
 
     /// The factors on the feedback gains and the closed loop's growth rate.
@@ -1424,9 +1454,7 @@ impl Arm {
             self.delay_line.record(time, command);
         }
         // Both counts are at most MAX_SUBSTEPS.
-        let stiff = self
-            .stiff_substeps(state, dt)
-            .max(self.step_stiffness.substeps as usize);
+        let stiff = self.stiff_substeps(state, dt).max(self.fixed_substeps());
         if !controlled {
             let run = self.substeps_from(time, state, dt, stiff, &first_rate);
             return (run.end, 1);

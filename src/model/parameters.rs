@@ -114,12 +114,14 @@ pub struct Parameters {
     pub segment_mass_scale: f64,
     /// `solver.step_size` (s): the internal step on the global time grid
     /// (split into sub-steps where the stiffness or, without neural delay,
-    /// the local error estimate asks).
+    /// the local error estimate asks, and in paper mode behind a delay into
+    /// sub-steps of at most 0.25 ms).
     pub solver_step_size: f64,
     /// `solver.error_control`: without neural delay, redo an internal step
     /// with more sub-steps where its local error estimate exceeds the
-    /// tolerance; false: only the stiffness decides the sub-steps (a fixed
-    /// cost per step, for a real-time host).
+    /// tolerance; in paper mode behind a delay, split every step into
+    /// sub-steps of at most 0.25 ms; false: only the stiffness decides the
+    /// sub-steps (a fixed cost per step, for a real-time host).
     pub solver_error_control: bool,
 }
 

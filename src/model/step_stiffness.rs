@@ -18,7 +18,8 @@
 //! (a function of the parameters and the chosen gains; an FMU state carries
 //! it); the end stops and, without neural delay, the local error control
 //! add sub-steps that depend only on a step's start and width, so the
-//! trajectory does not depend on how a host splits time.
+//! trajectory does not depend on how a host splits time. Paper mode behind
+//! a delay has a fixed floor for accuracy (`Arm::fixed_substeps`).
 
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
