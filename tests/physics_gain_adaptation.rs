@@ -517,3 +517,141 @@ fn paper_mode_warns_where_its_gains_cannot_hold_another_elbow_angle() {
         human.log.entries()
     );
 }
+
+/// The literal paper controller (no derivative filter, no anti-windup, the
+/// gains of validation's `paper` mode) behind activation dynamics and a
+/// 50 ms delay, elbow 2.2 rad, pronated 1 rad, upper arm raised by
+/// `shoulder_flexion`, co-contraction 0.5: PT, the only pronator, is at full activation (the
+/// co-contraction and the elbow's flexion output add to its pronation
+/// output) and cannot hold the pronation against BRD's and the passive
+/// supination. The forearm sags until PT at full activation holds it
+/// (0.9375 rad with the upper arm raised 45°).
+fn literal_paper_where_pronation_cannot_be_held(shoulder_flexion: f64) -> (Parameters, Inputs) {
+    let mut p = Parameters::default();
+    p.controller_mode = activearm::model::ControllerMode::Paper;
+    p.pid_derivative_filter = false;
+    p.pid_anti_windup = false;
+    p.pid_elbow.kp = 13.6;
+    p.pid_elbow.ki = 0.682;
+    p.pid_elbow.kd = 0.951;
+    p.pid_forearm.kp = 40.0;
+    p.pid_forearm.ki = 1.49;
+    p.pid_forearm.kd = 0.141;
+    p.neural_delay = 0.05;
+    p.elbow_angle_start = 2.2;
+    p.forearm_angle_start = 1.0;
+    let inputs = Inputs {
+        shoulder_flexion,
+        cocontraction: 0.5,
+        ..Inputs::holding(2.2, 1.0)
+    };
+    (p, inputs)
+}
+
+#[test]
+fn gains_are_analysed_where_an_unheld_start_comes_to_rest() {
+    // Analysed at the start, which is no equilibrium (the forearm
+    // accelerates), every candidate showed the neutral mode of the wound-up
+    // forearm integral (growing at 1e-5 1/s by the analysis), the search
+    // chose by that noise, and the grid's pulse grew into a 0.5 rad swing
+    // of both joints. Analysed where the forearm comes to rest, without
+    // the decoupled integral, the chosen gains decay (at the start they
+    // read as neutral, 2e-4 1/s).
+    let (p, inputs) = literal_paper_where_pronation_cannot_be_held(std::f64::consts::FRAC_PI_4);
+    let arm = Arm::initialized(p, inputs, 0.0).unwrap();
+    let growth = arm.feedback_scale().growth_rate;
+    assert!(growth < 0.0, "the chosen gains grow at {growth} 1/s");
+    let (elbow, forearm) = arm.rest_posture().unwrap().expect("the start is not held");
+    assert!((elbow - 2.2).abs() < 1e-9, "elbow {elbow}");
+    assert!((0.9..0.97).contains(&forearm), "pronation {forearm}");
+    let (elbow_swing, forearm_swing) = swing_after_the_grids_pulse(arm.clone());
+    assert!(
+        elbow_swing <= 0.005 && forearm_swing <= 0.005,
+        "peak-to-peak after 1.5 s: elbow {elbow_swing:.4}, pronation {forearm_swing:.4} rad"
+    );
+    // And it comes to rest there.
+    let mut resting = arm;
+    resting.advance(1.5).unwrap();
+    let o = resting.outputs();
+    assert!(
+        (o.forearm_angle - forearm).abs() < 2e-3,
+        "{} against {forearm}",
+        o.forearm_angle
+    );
+    // A held start has no other rest posture.
+    let held = Arm::initialized(Parameters::default(), Inputs::holding(0.2, 0.0), 0.0).unwrap();
+    assert_eq!(held.rest_posture().unwrap(), None);
+}
+
+#[test]
+fn an_unheld_start_is_warned_about_naming_where_the_arm_comes_to_rest() {
+    let (p, inputs) = literal_paper_where_pronation_cannot_be_held(std::f64::consts::FRAC_PI_4);
+    let fmu = Fmu::new();
+    assert_eq!(fmu.set_integer("controller.mode", 1), fmi2Status::fmi2OK);
+    for (name, value) in [
+        ("pid.elbow.kp", p.pid_elbow.kp),
+        ("pid.elbow.ki", p.pid_elbow.ki),
+        ("pid.elbow.kd", p.pid_elbow.kd),
+        ("pid.forearm.kp", p.pid_forearm.kp),
+        ("pid.forearm.ki", p.pid_forearm.ki),
+        ("pid.forearm.kd", p.pid_forearm.kd),
+        ("neural_delay", p.neural_delay),
+        ("elbow.angle_start", 2.2),
+        ("forearm.angle_start", 1.0),
+        ("elbow.target", 2.2),
+        ("forearm.target", 1.0),
+        ("shoulder.flexion", inputs.shoulder_flexion),
+        ("cocontraction", 0.5),
+    ] {
+        assert_eq!(fmu.set_real(name, value), fmi2Status::fmi2OK, "{name}");
+    }
+    for name in ["pid.derivative_filter", "pid.anti_windup"] {
+        assert_eq!(fmu.set_boolean(name, false), fmi2Status::fmi2OK, "{name}");
+    }
+    assert_eq!(
+        fmu.initialize_allowing_instability(),
+        fmi2Status::fmi2Warning
+    );
+    assert!(
+        fmu.log.has(
+            fmi2Status::fmi2Warning,
+            &[
+                "fmi2ExitInitializationMode",
+                "cannot hold the start posture",
+                "PT",
+                "pronation 0.93",
+            ]
+        ),
+        "{:?}",
+        fmu.log.entries()
+    );
+    // The default start is held: no such warning.
+    let quiet = Fmu::new();
+    quiet.initialize_allowing_instability();
+    assert!(!quiet
+        .log
+        .has(fmi2Status::fmi2Warning, &["cannot hold the start posture"]));
+}
+
+#[test]
+fn gains_the_analysis_cannot_tell_from_neutral_are_ranked_by_their_oscillations() {
+    // The same with the upper arm raised 90°: even where the forearm comes
+    // to rest, every candidate reads as growing at 1e-5 to 3e-4 1/s (the
+    // describing functions couple the wound-up integral weakly), far below
+    // what the analysis resolves. Ranked by that, the search kept gains
+    // whose elbow swing the pulse grew to 0.5 rad; ranked by how fast their
+    // oscillations die out, as a hold that decays too slowly is, it picks
+    // gains that hold.
+    let (p, inputs) = literal_paper_where_pronation_cannot_be_held(std::f64::consts::FRAC_PI_2);
+    let arm = Arm::initialized(p, inputs, 0.0).unwrap();
+    let growth = arm.feedback_scale().growth_rate;
+    assert!(
+        growth.abs() < activearm::model::stability::GROWTH_RESOLUTION,
+        "growth {growth} 1/s"
+    );
+    let (elbow, forearm) = swing_after_the_grids_pulse(arm);
+    assert!(
+        elbow <= 0.005 && forearm <= 0.005,
+        "peak-to-peak after 1.5 s: elbow {elbow:.4}, pronation {forearm:.4} rad"
+    );
+}

@@ -969,9 +969,10 @@ pub const VALIDATION: Validation = Validation {
          0.52 s with saturated biceps and triceps; with physiological settings its adapted \
          gains (weak enough to hold every posture) stop the fast flexion short (peak 1.49 rad \
          from 0.2 rad), pronation deviating 0.36 rad.",
-        "Stability grid: the paper's controller behind physiology holds 486/485/484 \
-         (literal) and 486/486/486 (with its additions) of 486 postures at 15/25/50 ms. \
-         Every posture not held is warned about.",
+        "Stability grid: every mode behind physiology (human, the paper's literal \
+         controller, the paper's with its additions) holds all 486 postures at 15, 25 and \
+         50 ms. Where the muscles cannot hold the start posture, initialization warns and \
+         names where the arm comes to rest.",
         "5th percentile female: 330/333 in sample, 129/131 out of sample. Missed: relaxed \
          stiffness 8.0 N.m/rad (target 10-100) and its decay; the \
          1 kg drop with 0.5 kg at shoulder 0.5 rad recovers in 1.21 s (limit 1 s).",

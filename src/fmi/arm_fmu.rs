@@ -93,6 +93,40 @@ impl ArmFmu {
         ))
     }
 
+    /// A warning when the muscles cannot hold the start posture: the arm
+    /// then does not start at rest, and its gains were analysed where it
+    /// comes to rest ([`Arm::rest_posture`]).
+    fn unheld_start_message(arm: &Arm) -> Option<String> {
+        let (elbow, forearm) = arm.rest_posture().ok()??;
+        let p = arm.parameters();
+        let inputs = arm.inputs();
+        let activation = arm.outputs().activation;
+        let limit = arm.reserve_limit();
+        let saturated: Vec<&str> = crate::model::MuscleId::ALL
+            .iter()
+            .filter(|m| activation[m.index()] >= limit)
+            .map(|m| m.name())
+            .collect();
+        let limited = if saturated.is_empty() {
+            String::new()
+        } else {
+            format!(" ({} at activation >= {limit:.3})", saturated.join(", "))
+        };
+        Some(format!(
+            "fmi2ExitInitializationMode: the muscles cannot hold the start posture \
+             (elbow.angle_start = {}, forearm.angle_start = {}, shoulder.flexion = {}, \
+             hand.payload_mass = {} kg, cocontraction = {}){limited}: the arm does not start \
+             at rest but moves to about elbow {elbow:.4} rad, pronation {forearm:.4} rad, \
+             where it is held (the feedback gains are analysed there). Specify a posture \
+             nearer that, a lower cocontraction or a smaller load.",
+            p.elbow_angle_start,
+            p.forearm_angle_start,
+            inputs.shoulder_flexion,
+            p.hand_payload_mass,
+            inputs.cocontraction
+        ))
+    }
+
     fn stability_message(arm: &Arm) -> Option<(fmi2Status, String)> {
         let p = arm.parameters();
         let scale = arm.feedback_scale();
@@ -330,6 +364,13 @@ impl ArmFmu {
                 status
             }
             None => fmi2Status::fmi2OK,
+        };
+        let status = match Self::unheld_start_message(&arm) {
+            Some(message) => {
+                logger.warning(fmi2Status::fmi2Warning, &message);
+                fmi2Status::fmi2Warning
+            }
+            None => status,
         };
         let status = match Self::fore_aft_message(&arm) {
             Some(message) => {

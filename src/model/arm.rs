@@ -127,6 +127,15 @@ const EQUILIBRIUM_TOLERANCE: f64 = 1e-11;
 /// Largest phase ω·h of the end stops' oscillation in one RK4 step (rad):
 /// well inside RK4's stability limit (2.8) and accurate enough in an impact.
 const MAX_STIFF_PHASE_PER_STEP: f64 = 0.5;
+/// Joint acceleration (rad/s²) of a settled start beyond which the muscles
+/// do not hold it (a settled hold is at rest within rounding, far below;
+/// 1e-3 rad/s² moves a joint 1.25e-4 rad in 0.5 s, about what point 3 of
+/// issue 10 allows).
+const UNHELD_ACCELERATION: f64 = 1e-3;
+/// Step (rad) of [`Arm::rest_posture`]'s scan for a held angle, and its
+/// bisections after it: 0.01 rad / 2^20 ≈ 1e-8 rad.
+const REST_POSTURE_SCAN: f64 = 0.01;
+const REST_POSTURE_BISECTIONS: usize = 20;
 /// Most sub-steps one internal step is split into.
 const MAX_SUBSTEPS: usize = step_stiffness::MAX_SUBSTEPS as usize;
 /// Largest local error (rad, [`local_error_estimate`]) an internal step of
@@ -427,13 +436,16 @@ impl Arm {
     }
 
     /// [`Arm::new`], then the stability analysis of the closed loop holding
-    /// the start posture ([`crate::model::stability`]): with
+    /// the start posture ([`crate::model::stability`]; where the muscles
+    /// cannot hold it, the posture the arm comes to rest at,
+    /// [`Arm::rest_posture`]): with
     /// `controller.adapt_gains`, when the loop with the given feedback gains
     /// decays slower than [`required_decay_rate`] (or grows), the mode's
     /// candidate factors on kp/ki and on kd are tried in turn, first on both
     /// joints alike, then on the elbow's and then on the forearm's gains
     /// alone; the first that decays fast enough (else the best: where a
-    /// pass's best decays too slowly, among those within
+    /// pass's best decays too slowly, or grows slower than
+    /// [`GROWTH_RESOLUTION`], among those within
     /// [`GROWTH_RESOLUTION`] of the least growth, the one whose oscillations
     /// die out fastest, [`oscillation_growth`](crate::model::stability::oscillation_growth)) is applied, and the arm is
     /// settled again with them. Each candidate costs one
@@ -460,6 +472,16 @@ impl Arm {
             return Ok(arm);
         }
         let mut arm = Arm::new(parameters.clone(), holding_inputs, start_time)?;
+        // Where the muscles cannot hold the start posture, the arm comes to
+        // rest elsewhere (a joint sags until a PID output at its limit, or
+        // a saturated muscle, holds it): the gains must manage that hold.
+        // Linearised at the start, which is no equilibrium, the analysis
+        // saw a wound-up integral's neutral mode and chose gains that left
+        // the rest posture in a limit cycle.
+        if let Some((elbow, forearm)) = arm.rest_posture()? {
+            arm = arm.holding(elbow, forearm)?;
+        }
+        let (analysed_parameters, holding_inputs) = (arm.parameters.clone(), arm.inputs);
         let required = required_decay_rate(&parameters);
         // A loop that grows already is ranked by its exact growth, a lower
         // bound of the full analysis's (in the same tier as those that
@@ -472,11 +494,14 @@ impl Arm {
         // Where the start decays, but too slowly: the growth of its
         // oscillations ([`oscillation_growth`]) breaks ties (only the
         // search reads it).
-        let too_slow = |growth: f64| growth < 0.0 && growth + required >= 0.0;
+        // (Growing slower than the analysis resolves counts as too slow:
+        // the describing functions can couple a wound-up integral weakly,
+        // and ranked by a growth of 1e-5 1/s the search chose by noise.)
+        let too_slow = |growth: f64| growth < GROWTH_RESOLUTION && growth + required >= 0.0;
         let search_wants_oscillations =
             |growth: f64| parameters.controller_adapt_gains && too_slow(growth);
         let (given, given_oscillation) =
-            analyse_below_with_oscillations(&arm, 0.0, search_wants_oscillations);
+            analyse_below_with_oscillations(&arm, GROWTH_RESOLUTION, search_wants_oscillations);
         let given = given.growth_rate;
         // Outside the paper's own configuration the hold must also decay
         // under a sustained 1 g braking ([`FORE_AFT_LOADS`]): the loaded
@@ -488,7 +513,7 @@ impl Arm {
                 return f64::NAN;
             }
             Arm::growth_under_load(
-                &parameters,
+                &analysed_parameters,
                 holding_inputs,
                 FORE_AFT_LOADS[0],
                 start_time,
@@ -564,7 +589,7 @@ impl Arm {
                     arm.feedback_scale = candidate;
                     arm.settle();
                     let (growth, oscillation) =
-                        analyse_below_with_oscillations(&arm, 0.0, too_slow);
+                        analyse_below_with_oscillations(&arm, GROWTH_RESOLUTION, too_slow);
                     let growth = growth.growth_rate;
                     // The braking hold matters only where the start decays
                     // fast enough.
@@ -728,6 +753,94 @@ impl Arm {
         Arm::with_feedback_scale(parameters, inputs, self.start_time, self.feedback_scale)
     }
 
+    /// The joint accelerations (rad/s²) at this arm's state: zero within
+    /// rounding where it is settled in a posture the muscles hold.
+    fn accelerations(&self) -> (f64, f64) {
+        let rate = self.rates(self.time, &self.state, None);
+        (rate.elbow_velocity, rate.forearm_velocity)
+    }
+
+    /// Where the arm comes to rest (elbow, pronation; rad) when the muscles
+    /// cannot hold the start posture under the start inputs, the specified
+    /// angles there (a PID output
+    /// or an excitation at its limit, the joint still accelerating at
+    /// more than 1e-3 rad/s² after settling): each joint that
+    /// accelerates is moved the way it accelerates to the first angle where
+    /// it is held (a scan, then bisection; the end of its range if none
+    /// is). None where the start posture is held.
+    pub fn rest_posture(&self) -> Result<Option<(f64, f64)>, SetupError> {
+        let held = |a: f64| a.abs() <= UNHELD_ACCELERATION;
+        let mut posture = (
+            self.parameters.elbow_angle_start,
+            self.parameters.forearm_angle_start,
+        );
+        let (elbow, forearm) = self.holding(posture.0, posture.1)?.accelerations();
+        if held(elbow) && held(forearm) {
+            return Ok(None);
+        }
+        let ranges = [
+            self.physics.elbow_joint.range,
+            self.physics.forearm_joint.range,
+        ];
+        for (joint, range) in ranges.into_iter().enumerate() {
+            let at = |posture: (f64, f64), angle: f64| {
+                if joint == 0 {
+                    (angle, posture.1)
+                } else {
+                    (posture.0, angle)
+                }
+            };
+            let acceleration = |arm: &Arm| {
+                let (elbow, forearm) = arm.accelerations();
+                if joint == 0 {
+                    elbow
+                } else {
+                    forearm
+                }
+            };
+            let here = self.holding(posture.0, posture.1)?;
+            let pull = acceleration(&here);
+            if held(pull) {
+                continue;
+            }
+            let start = if joint == 0 { posture.0 } else { posture.1 };
+            let end = if pull > 0.0 { range.1 } else { range.0 };
+            // The first held angle the way the joint accelerates, in
+            // steps of REST_POSTURE_SCAN (the end of the range where none
+            // is), then bisected.
+            let mut unheld = start;
+            let mut holding = None;
+            while holding.is_none() && unheld != end {
+                let next = if pull > 0.0 {
+                    (unheld + REST_POSTURE_SCAN).min(end)
+                } else {
+                    (unheld - REST_POSTURE_SCAN).max(end)
+                };
+                let (elbow, forearm) = at(posture, next);
+                if held(acceleration(&self.holding(elbow, forearm)?)) {
+                    holding = Some(next);
+                } else {
+                    unheld = next;
+                }
+            }
+            let Some(mut holding) = holding else {
+                posture = at(posture, end);
+                continue;
+            };
+            for _ in 0..REST_POSTURE_BISECTIONS {
+                let middle = 0.5 * (unheld + holding);
+                let (elbow, forearm) = at(posture, middle);
+                if held(acceleration(&self.holding(elbow, forearm)?)) {
+                    holding = middle;
+                } else {
+                    unheld = middle;
+                }
+            }
+            posture = at(posture, holding);
+        }
+        Ok(Some(posture))
+    }
+
     /// The growth rate (1/s) holding `holding_inputs` with
     /// `shoulder_acceleration_x` added, with the feedback `scale`; NaN where
     /// that loaded set-up is invalid (the load beyond the accepted
@@ -810,7 +923,7 @@ impl Arm {
     /// The sub-steps every internal step of `solver.step_size` is split
     /// into at least: the stiffness count, and in paper mode behind a
     /// neural delay with `solver.error_control` as many as keep each
-    /// sub-step within [`PAPER_DELAYED_MAX_SUBSTEP`].
+    /// sub-step within 0.25 ms (`PAPER_DELAYED_MAX_SUBSTEP`).
     pub fn fixed_substeps(&self) -> usize {
         let stiffness = self.step_stiffness.substeps as usize;
         let p = &self.parameters;

@@ -224,14 +224,14 @@ pub fn analyse_below_with_oscillations(
     cutoff: f64,
     wants_oscillations: impl Fn(f64) -> bool,
 ) -> (Stability, f64) {
-    let exact = without_constant_states(linearised_system(arm));
+    let exact = without_decoupled_states(linearised_system(arm));
     let mut worst = growth_of(&exact);
     if worst.growth_rate.is_nan() || worst.growth_rate >= cutoff {
         return (worst, f64::NAN);
     }
     let mut systems = vec![exact];
     for &amplitude in describing_amplitudes(arm) {
-        let system = without_constant_states(linearised_system_at(arm, amplitude));
+        let system = without_decoupled_states(linearised_system_at(arm, amplitude));
         let growth = growth_of(&system);
         if growth.growth_rate.is_nan() {
             return (Stability::UNKNOWN, f64::NAN);
@@ -276,7 +276,7 @@ pub const OSCILLATION_FREQUENCY: f64 = 0.5;
 pub fn oscillation_growth(arm: &Arm) -> f64 {
     let systems: Vec<DMatrix<f64>> = std::iter::once(0.0)
         .chain(describing_amplitudes(arm).iter().copied())
-        .map(|amplitude| without_constant_states(linearised_system_at(arm, amplitude)))
+        .map(|amplitude| without_decoupled_states(linearised_system_at(arm, amplitude)))
         .collect();
     oscillation_growth_over(&systems)
 }
@@ -322,15 +322,30 @@ fn oscillation_growth_of(system: &DMatrix<f64>) -> f64 {
         .fold(f64::NAN, nan_aware_max)
 }
 
-/// The system without the states whose rates are identically zero (parts a
-/// switched-off feature leaves constant): their eigenvalue 0 is no motion.
-fn without_constant_states(system: DMatrix<f64>) -> DMatrix<f64> {
-    let moving: Vec<usize> = (0..system.nrows())
-        .filter(|&i| system.row(i).iter().any(|v| *v != 0.0))
-        .collect();
-    DMatrix::from_fn(moving.len(), moving.len(), |i, j| {
-        system[(moving[i], moving[j])]
-    })
+/// The system without its decoupled states, whose eigenvalue 0 is no
+/// motion of the rest: those whose rates are identically zero (parts a
+/// switched-off feature leaves constant: a zero row) and those no rate
+/// depends on (a zero column: the integral of a PID whose output, or every
+/// muscle command it reaches, is at a clamp, which winds up without acting;
+/// `growth_of` saw it as a growth of ln(condition)/T ≈ 1e-5 1/s and the gain
+/// search ranked candidates by that). Either leaves the other eigenvalues
+/// as they are (the system is block triangular); removing one can decouple
+/// another, so it is repeated.
+fn without_decoupled_states(system: DMatrix<f64>) -> DMatrix<f64> {
+    let mut kept: Vec<usize> = (0..system.nrows()).collect();
+    loop {
+        let decoupled = |i: usize| {
+            kept.iter().all(|&j| system[(i, j)] == 0.0)
+                || kept.iter().all(|&j| system[(j, i)] == 0.0)
+        };
+        let before = kept.len();
+        let next: Vec<usize> = kept.iter().copied().filter(|&i| !decoupled(i)).collect();
+        kept = next;
+        if kept.len() == before {
+            break;
+        }
+    }
+    DMatrix::from_fn(kept.len(), kept.len(), |i, j| system[(kept[i], kept[j])])
 }
 
 /// The largest real part of the eigenvalues of `system` (1/s), from the
@@ -357,5 +372,37 @@ fn growth_of(system: &DMatrix<f64>) -> Stability {
     }
     Stability {
         growth_rate: log_scale / horizon,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decoupled_states_leave_the_others_eigenvalues_and_show_no_growth() {
+        // State 0 decays at 2 1/s and drives 1 (an integral no rate depends
+        // on: a zero column) and 2 (which decays at 1 1/s and drives only
+        // 1: kept, its mode is a motion); state 3 is constant (a zero row)
+        // and drives 0.
+        let system = DMatrix::from_row_slice(
+            4,
+            4,
+            &[
+                -2.0, 0.0, 0.0, 0.5, //
+                1.0, 0.0, 3.0, 0.0, //
+                1.0, 0.0, -1.0, 0.0, //
+                0.0, 0.0, 0.0, 0.0,
+            ],
+        );
+        let reduced = without_decoupled_states(system.clone());
+        assert_eq!(
+            reduced,
+            DMatrix::from_row_slice(2, 2, &[-2.0, 0.0, 1.0, -1.0])
+        );
+        let growth = growth_of(&reduced).growth_rate;
+        assert!((growth + 1.0).abs() < 0.01, "{growth}");
+        // The full system's neutral modes would read as a small growth.
+        assert!(growth_of(&system).growth_rate > -1e-3);
     }
 }
