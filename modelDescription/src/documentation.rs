@@ -927,11 +927,11 @@ fn anthropometry_section() -> Section {
 }
 
 /// The validation summary. NOT computed by this crate: the figures are
-/// copied by hand from README.md's "Status" section as of commit 57ae160
+/// copied by hand from README.md's "Status" section as of commit 91cc177
 /// (`bash scripts/report.sh` and the examples on the code it describes).
 /// Update them together with the README.
 pub const VALIDATION: Validation = Validation {
-    provenance: "Figures copied from README.md's Status section as of commit 57ae160, not \
+    provenance: "Figures copied from README.md's Status section as of commit 91cc177, not \
                  computed when this page was generated; the default configuration (human \
                  mode, activation dynamics, 25 ms delay) unless said otherwise.",
     met: &[
