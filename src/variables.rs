@@ -729,13 +729,13 @@ fn build() -> Vec<Variable> {
         "solver.step_size",
         "s",
         ranges::SOLVER_STEP_SIZE,
-        "Internal step of the RK4 integrator: split into sub-steps where the configuration's stiffness needs them, without neural delay also where a step's local error estimate exceeds 1e-7 rad, and in paper mode behind a delay into sub-steps of at most 0.25 ms",
+        "Internal step of the RK4 integrator: split into sub-steps where the configuration's stiffness needs them, without neural delay also where a step's local error estimate exceeds 1e-7 rad, and in paper mode behind a delay (with solver.error_control) into sub-steps of at most 0.25 ms",
         |p| p.solver_step_size,
         |p, v| p.solver_step_size = v,
     );
     t.boolean(
         "solver.error_control",
-        "Without neural delay, split an internal step into the sub-steps its local error estimate asks for: a step starts with the count the previous one asked for and is redone with more where its estimate exceeds 1e-7 rad ; behind a delay, in paper mode, split every step into sub-steps of at most 0.25 ms instead (false: a fixed cost per step, as for a real-time host)",
+        "Without neural delay, split an internal step into the sub-steps its local error estimate asks for: a step starts with the count the previous one asked for and is redone with more where its estimate exceeds 1e-7 rad; behind a delay, in paper mode, split every step into sub-steps of at most 0.25 ms instead (false: a fixed cost per step, as for a real-time host)",
         |p| p.solver_error_control,
         |p, v| p.solver_error_control = v,
     );

@@ -561,9 +561,11 @@ fn gains_are_analysed_where_an_unheld_start_comes_to_rest() {
     let arm = Arm::initialized(p, inputs, 0.0).unwrap();
     let growth = arm.feedback_scale().growth_rate;
     assert!(growth < 0.0, "the chosen gains grow at {growth} 1/s");
-    let (elbow, forearm) = arm.rest_posture().unwrap().expect("the start is not held");
+    let rest = arm.rest_posture().unwrap().expect("the start is not held");
+    let (elbow, forearm) = (rest.elbow_angle, rest.forearm_angle);
     assert!((elbow - 2.2).abs() < 1e-9, "elbow {elbow}");
     assert!((0.9..0.97).contains(&forearm), "pronation {forearm}");
+    assert!(!rest.at_range_end);
     let (elbow_swing, forearm_swing) = swing_after_the_grids_pulse(arm.clone());
     assert!(
         elbow_swing <= 0.005 && forearm_swing <= 0.005,
@@ -620,6 +622,7 @@ fn an_unheld_start_is_warned_about_naming_where_the_arm_comes_to_rest() {
                 "cannot hold the start posture",
                 "PT",
                 "pronation 0.93",
+                "where it is held",
             ]
         ),
         "{:?}",
@@ -654,4 +657,27 @@ fn gains_the_analysis_cannot_tell_from_neutral_are_ranked_by_their_oscillations(
         elbow <= 0.005 && forearm <= 0.005,
         "peak-to-peak after 1.5 s: elbow {elbow:.4}, pronation {forearm:.4} rad"
     );
+}
+
+#[test]
+fn a_pd_controller_is_not_searched_for_a_rest_posture() {
+    // Paper mode without integral action holding 1 kg at 1.2 rad: its PID
+    // output is 0 at the start (no error), so the start accelerates, but
+    // it comes to rest at an offset where kp times the error holds the
+    // load, which the search (for a held angle with the output at rest)
+    // does not model: no rest posture is claimed.
+    let mut p = Parameters::default();
+    p.controller_mode = activearm::model::ControllerMode::Paper;
+    p.activation_dynamics_enabled = false;
+    p.neural_delay = 0.0;
+    p.controller_adapt_gains = false;
+    p.pid_elbow.ki = 0.0;
+    p.pid_forearm.ki = 0.0;
+    p.hand_payload_mass = 1.0;
+    p.elbow_angle_start = 1.2;
+    let mut arm = Arm::initialized(p, Inputs::holding(1.2, 0.0), 0.0).unwrap();
+    assert_eq!(arm.rest_posture().unwrap(), None);
+    arm.advance(0.2).unwrap();
+    let sag = (arm.outputs().elbow_angle - 1.2).abs();
+    assert!(sag > 1e-3, "the start is held: moved {sag:.2e} rad");
 }

@@ -69,9 +69,11 @@ fn run(k: usize, duration: f64) -> Trace {
                 || (status == fmi2Status::fmi2Warning
                     && [
                         "unstable",
+                        "neutral within",
                         "decays only",
                         "no reserve",
-                        "fore-aft vehicle load"
+                        "fore-aft vehicle load",
+                        "cannot hold the start posture"
                     ]
                     .iter()
                     .any(|kind| {

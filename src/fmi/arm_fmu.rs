@@ -97,7 +97,7 @@ impl ArmFmu {
     /// then does not start at rest, and its gains were analysed where it
     /// comes to rest ([`Arm::rest_posture`]).
     fn unheld_start_message(arm: &Arm) -> Option<String> {
-        let (elbow, forearm) = arm.rest_posture().ok()??;
+        let rest = arm.rest_posture().ok()??;
         let p = arm.parameters();
         let inputs = arm.inputs();
         let activation = arm.outputs().activation;
@@ -116,14 +116,21 @@ impl ArmFmu {
             "fmi2ExitInitializationMode: the muscles cannot hold the start posture \
              (elbow.angle_start = {}, forearm.angle_start = {}, shoulder.flexion = {}, \
              hand.payload_mass = {} kg, cocontraction = {}){limited}: the arm does not start \
-             at rest but moves to about elbow {elbow:.4} rad, pronation {forearm:.4} rad, \
-             where it is held (the feedback gains are analysed there). Specify a posture \
-             nearer that, a lower cocontraction or a smaller load.",
+             at rest but moves to about elbow {:.4} rad, pronation {:.4} rad, {} (the \
+             feedback gains are analysed there). Specify a posture nearer that, a lower \
+             cocontraction or a smaller load.",
             p.elbow_angle_start,
             p.forearm_angle_start,
             inputs.shoulder_flexion,
             p.hand_payload_mass,
-            inputs.cocontraction
+            inputs.cocontraction,
+            rest.elbow_angle,
+            rest.forearm_angle,
+            if rest.at_range_end {
+                "against the end of its range"
+            } else {
+                "where it is held"
+            }
         ))
     }
 
@@ -140,8 +147,27 @@ impl ArmFmu {
             "neural_delay = {} s, activation_dynamics.enabled = {}, controller.mode = {:?}",
             p.neural_delay, p.activation_dynamics_enabled, p.controller_mode
         );
-        let stable = scale.growth_rate < 0.0;
-        if !stable {
+        let resolution = crate::model::stability::GROWTH_RESOLUTION;
+        if (0.0..resolution).contains(&scale.growth_rate) {
+            Some((
+                fmi2Status::fmi2Warning,
+                format!(
+                    "fmi2ExitInitializationMode: with the feedback gains {names}{} the \
+                     linearised closed loop at the start posture is neutral within the \
+                     analysis's resolution ({configuration}): its slowest mode grows at {} \
+                     1/s, which the analysis does not tell from 0 (it resolves {resolution:.3} \
+                     1/s), so a perturbation may not die out. Lower the neural delay or change \
+                     the gains{}.",
+                    adapted_factors(scale),
+                    rate_text(scale.growth_rate),
+                    if p.controller_adapt_gains {
+                        ""
+                    } else {
+                        ", or set controller.adapt_gains = true"
+                    }
+                ),
+            ))
+        } else if scale.growth_rate >= resolution || scale.growth_rate.is_nan() {
             Some((
                 fmi2Status::fmi2Warning,
                 format!(
@@ -410,8 +436,7 @@ impl ArmFmu {
 }
 
 /// A growth or decay rate (1/s) for a message: three decimals, or three
-/// significant digits where that would print a rate near zero as 0.000
-/// (a loop that grows at 3e-4 1/s is still unstable).
+/// significant digits where that would print a rate near zero as 0.000.
 fn rate_text(rate: f64) -> String {
     if rate != 0.0 && rate.abs() < 0.1 {
         format!("{rate:.2e}")

@@ -132,10 +132,12 @@ const MAX_STIFF_PHASE_PER_STEP: f64 = 0.5;
 /// 1e-3 rad/s² moves a joint 1.25e-4 rad in 0.5 s, about what point 3 of
 /// issue 10 allows).
 const UNHELD_ACCELERATION: f64 = 1e-3;
-/// Step (rad) of [`Arm::rest_posture`]'s scan for a held angle, and its
-/// bisections after it: 0.01 rad / 2^20 ≈ 1e-8 rad.
+/// Step (rad) of [`Arm::rest_posture`]'s scan for a held angle, its
+/// bisections after it (0.01 rad / 2^20 ≈ 1e-8 rad), and its sweeps over
+/// the joints at most.
 const REST_POSTURE_SCAN: f64 = 0.01;
 const REST_POSTURE_BISECTIONS: usize = 20;
+const REST_POSTURE_SWEEPS: usize = 3;
 /// Most sub-steps one internal step is split into.
 const MAX_SUBSTEPS: usize = step_stiffness::MAX_SUBSTEPS as usize;
 /// Largest local error (rad, [`local_error_estimate`]) an internal step of
@@ -292,6 +294,18 @@ pub struct FeedbackScale {
     /// to decay too (outside the paper's own configuration); both are
     /// warned about when they grow.
     pub fore_aft_growth_rates: [f64; 2],
+}
+
+/// Where the arm comes to rest when the muscles cannot hold its start
+/// posture ([`Arm::rest_posture`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RestPosture {
+    /// Elbow flexion (rad).
+    pub elbow_angle: f64,
+    /// Pronation (rad).
+    pub forearm_angle: f64,
+    /// A joint found no held angle and rests against the end of its range.
+    pub at_range_end: bool,
 }
 
 /// The sustained fore-aft vehicle loads (m/s², added to
@@ -478,8 +492,12 @@ impl Arm {
         // Linearised at the start, which is no equilibrium, the analysis
         // saw a wound-up integral's neutral mode and chose gains that left
         // the rest posture in a limit cycle.
-        if let Some((elbow, forearm)) = arm.rest_posture()? {
-            arm = arm.holding(elbow, forearm)?;
+        // (Where that search or hold fails, the start is analysed, as
+        // before it.)
+        if let Ok(Some(rest)) = arm.rest_posture() {
+            if let Ok(resting) = arm.holding(rest.elbow_angle, rest.forearm_angle) {
+                arm = resting;
+            }
         }
         let (analysed_parameters, holding_inputs) = (arm.parameters.clone(), arm.inputs);
         let required = required_decay_rate(&parameters);
@@ -664,10 +682,12 @@ impl Arm {
             arm.settle();
             analyse(&arm).growth_rate
         };
-        if best.given_growth_rate >= 0.0 {
+        // (Below GROWTH_RESOLUTION the growth rates are the full analysis's:
+        // that is the cutoff the search used.)
+        if best.given_growth_rate >= GROWTH_RESOLUTION {
             best.given_growth_rate = full_growth(FeedbackScale::GIVEN);
         }
-        if best.growth_rate >= 0.0 {
+        if best.growth_rate >= GROWTH_RESOLUTION {
             // The given gains kept: their full analysis is the one above.
             best.growth_rate = if best.is_given() {
                 best.given_growth_rate
@@ -677,10 +697,18 @@ impl Arm {
         }
         let mut arm = Arm::with_feedback_scale(parameters, inputs, start_time, best)?;
         // Both loads with the chosen gains (the braking one is known
-        // already where the search analysed it).
+        // already where the search analysed it), holding the posture the
+        // search analysed.
+        let chosen = best;
         for (rate, load) in best.fore_aft_growth_rates.iter_mut().zip(FORE_AFT_LOADS) {
             if rate.is_nan() && arm.parameters.controller_check_vehicle_loads {
-                *rate = arm.growth_under_fore_aft_load(load);
+                *rate = Arm::growth_under_load(
+                    &analysed_parameters,
+                    holding_inputs,
+                    load,
+                    start_time,
+                    chosen,
+                );
             }
         }
         arm.feedback_scale = best;
@@ -698,24 +726,6 @@ impl Arm {
         let substeps = self.fixed_substeps();
         self.delay_line
             .reserve(delay_line_capacity(&self.parameters) * substeps);
-    }
-
-    /// The growth rate (1/s) of the linearised loop holding the start
-    /// posture with this arm's feedback gains, under the start inputs with
-    /// `shoulder_acceleration_x` (m/s²) added: a sustained fore-aft vehicle
-    /// load (braking: negative), whose hold the start analysis does not see.
-    pub fn growth_under_fore_aft_load(&self, shoulder_acceleration_x: f64) -> f64 {
-        Arm::growth_under_load(
-            &self.parameters,
-            Inputs {
-                elbow_target: self.parameters.elbow_angle_start,
-                forearm_target: self.parameters.forearm_angle_start,
-                ..self.inputs
-            },
-            shoulder_acceleration_x,
-            self.start_time,
-            self.feedback_scale,
-        )
     }
 
     /// The growth rate (1/s) of the linearised loop holding each of
@@ -760,85 +770,110 @@ impl Arm {
         (rate.elbow_velocity, rate.forearm_velocity)
     }
 
-    /// Where the arm comes to rest (elbow, pronation; rad) when the muscles
-    /// cannot hold the start posture under the start inputs, the specified
-    /// angles there (a PID output
-    /// or an excitation at its limit, the joint still accelerating at
-    /// more than 1e-3 rad/s² after settling): each joint that
-    /// accelerates is moved the way it accelerates to the first angle where
-    /// it is held (a scan, then bisection; the end of its range if none
-    /// is). None where the start posture is held.
-    pub fn rest_posture(&self) -> Result<Option<(f64, f64)>, SetupError> {
+    /// Where the arm comes to rest when the muscles cannot hold the start
+    /// posture under the start inputs, the specified angles there (a PID
+    /// output or an excitation at its limit, a joint still accelerating at
+    /// more than 1e-3 rad/s² after settling): each joint that accelerates
+    /// is moved the way it accelerates to the first angle where it is held
+    /// or its acceleration changes sign (a scan in steps of 0.01 rad, then
+    /// bisection), or to the end of its range; the joints are swept again
+    /// while one moved (a moved forearm changes the elbow's load). None
+    /// where the start posture is held, and where the joints that
+    /// accelerate are paper-mode PIDs without integral action (ki = 0:
+    /// their rest is an offset this search does not model).
+    pub fn rest_posture(&self) -> Result<Option<RestPosture>, SetupError> {
         let held = |a: f64| a.abs() <= UNHELD_ACCELERATION;
-        let mut posture = (
+        let start = (
             self.parameters.elbow_angle_start,
             self.parameters.forearm_angle_start,
         );
-        let (elbow, forearm) = self.holding(posture.0, posture.1)?.accelerations();
+        let (elbow, forearm) = self.holding(start.0, start.1)?.accelerations();
         if held(elbow) && held(forearm) {
             return Ok(None);
         }
+        let p = &self.parameters;
+        let searched = |joint: usize| {
+            let gains = if joint == 0 {
+                &p.pid_elbow
+            } else {
+                &p.pid_forearm
+            };
+            p.controller_mode == ControllerMode::Human || gains.ki > 0.0
+        };
         let ranges = [
             self.physics.elbow_joint.range,
             self.physics.forearm_joint.range,
         ];
-        for (joint, range) in ranges.into_iter().enumerate() {
-            let at = |posture: (f64, f64), angle: f64| {
-                if joint == 0 {
-                    (angle, posture.1)
-                } else {
-                    (posture.0, angle)
+        let mut rest = RestPosture {
+            elbow_angle: start.0,
+            forearm_angle: start.1,
+            at_range_end: false,
+        };
+        let mut moved_any = false;
+        for _ in 0..REST_POSTURE_SWEEPS {
+            let mut moved = false;
+            for (joint, range) in ranges.into_iter().enumerate() {
+                if !searched(joint) {
+                    continue;
                 }
-            };
-            let acceleration = |arm: &Arm| {
-                let (elbow, forearm) = arm.accelerations();
-                if joint == 0 {
-                    elbow
-                } else {
-                    forearm
-                }
-            };
-            let here = self.holding(posture.0, posture.1)?;
-            let pull = acceleration(&here);
-            if held(pull) {
-                continue;
-            }
-            let start = if joint == 0 { posture.0 } else { posture.1 };
-            let end = if pull > 0.0 { range.1 } else { range.0 };
-            // The first held angle the way the joint accelerates, in
-            // steps of REST_POSTURE_SCAN (the end of the range where none
-            // is), then bisected.
-            let mut unheld = start;
-            let mut holding = None;
-            while holding.is_none() && unheld != end {
-                let next = if pull > 0.0 {
-                    (unheld + REST_POSTURE_SCAN).min(end)
-                } else {
-                    (unheld - REST_POSTURE_SCAN).max(end)
+                let at = |rest: &RestPosture, angle: f64| {
+                    if joint == 0 {
+                        (angle, rest.forearm_angle)
+                    } else {
+                        (rest.elbow_angle, angle)
+                    }
                 };
-                let (elbow, forearm) = at(posture, next);
-                if held(acceleration(&self.holding(elbow, forearm)?)) {
-                    holding = Some(next);
-                } else {
-                    unheld = next;
+                let acceleration = |posture: (f64, f64)| -> Result<f64, SetupError> {
+                    let (elbow, forearm) = self.holding(posture.0, posture.1)?.accelerations();
+                    Ok(if joint == 0 { elbow } else { forearm })
+                };
+                let pull = acceleration((rest.elbow_angle, rest.forearm_angle))?;
+                if held(pull) {
+                    continue;
                 }
-            }
-            let Some(mut holding) = holding else {
-                posture = at(posture, end);
-                continue;
-            };
-            for _ in 0..REST_POSTURE_BISECTIONS {
-                let middle = 0.5 * (unheld + holding);
-                let (elbow, forearm) = at(posture, middle);
-                if held(acceleration(&self.holding(elbow, forearm)?)) {
-                    holding = middle;
-                } else {
-                    unheld = middle;
+                moved = true;
+                // Held, or past the angle where the joint would be.
+                let arrived = |a: f64| held(a) || a.signum() != pull.signum();
+                let end = if pull > 0.0 { range.1 } else { range.0 };
+                let mut unheld = [rest.elbow_angle, rest.forearm_angle][joint];
+                let mut arrival = None;
+                while arrival.is_none() && unheld != end {
+                    let next = if pull > 0.0 {
+                        (unheld + REST_POSTURE_SCAN).min(end)
+                    } else {
+                        (unheld - REST_POSTURE_SCAN).max(end)
+                    };
+                    if arrived(acceleration(at(&rest, next))?) {
+                        arrival = Some(next);
+                    } else {
+                        unheld = next;
+                    }
                 }
+                let angle = match arrival {
+                    Some(mut arrival) => {
+                        for _ in 0..REST_POSTURE_BISECTIONS {
+                            let middle = 0.5 * (unheld + arrival);
+                            if arrived(acceleration(at(&rest, middle))?) {
+                                arrival = middle;
+                            } else {
+                                unheld = middle;
+                            }
+                        }
+                        arrival
+                    }
+                    None => {
+                        rest.at_range_end = true;
+                        end
+                    }
+                };
+                (rest.elbow_angle, rest.forearm_angle) = at(&rest, angle);
             }
-            posture = at(posture, holding);
+            moved_any |= moved;
+            if !moved {
+                break;
+            }
         }
-        Ok(Some(posture))
+        Ok(moved_any.then_some(rest))
     }
 
     /// The growth rate (1/s) holding `holding_inputs` with
@@ -1533,7 +1568,9 @@ impl Arm {
     /// the command there is recorded in the delay line, then one RK4 step, or
     /// as many equal RK4 sub-steps as the end stops' stiffness needs when a
     /// joint is driven hard into one (large external loads), so the step
-    /// stays stable. Without neural delay the local error control also
+    /// stays stable, and never fewer than [`Arm::fixed_substeps`] (the
+    /// configuration's stiffness; paper mode behind a delay, for
+    /// accuracy). Without neural delay the local error control also
     /// sets the sub-steps: the step is split into the `expected` count (the
     /// anchor's, what the last grid step asked for; a partial step its
     /// share; never below the stiffness count), and redone with

@@ -115,7 +115,7 @@ pub struct Parameters {
     /// `solver.step_size` (s): the internal step on the global time grid
     /// (split into sub-steps where the stiffness or, without neural delay,
     /// the local error estimate asks, and in paper mode behind a delay into
-    /// sub-steps of at most 0.25 ms).
+    /// sub-steps of at most 0.25 ms, with `solver.error_control`).
     pub solver_step_size: f64,
     /// `solver.error_control`: without neural delay, redo an internal step
     /// with more sub-steps where its local error estimate exceeds the
