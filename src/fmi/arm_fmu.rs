@@ -66,13 +66,7 @@ impl ArmFmu {
     /// the start posture: the hold then has no reserve, and a perturbation
     /// may not be recovered (the linear analysis cannot see a saturation).
     fn saturation_message(arm: &Arm) -> Option<String> {
-        let activation = arm.outputs().activation;
-        let limit = arm.reserve_limit();
-        let saturated: Vec<&str> = crate::model::MuscleId::ALL
-            .iter()
-            .filter(|m| activation[m.index()] >= limit)
-            .map(|m| m.name())
-            .collect();
+        let (saturated, limit) = Self::saturated_muscles(arm);
         if saturated.is_empty() {
             return None;
         }
@@ -93,6 +87,19 @@ impl ArmFmu {
         ))
     }
 
+    /// The muscles whose activation at the start is at or above the
+    /// reserve limit (no reserve left), and that limit.
+    fn saturated_muscles(arm: &Arm) -> (Vec<&'static str>, f64) {
+        let activation = arm.outputs().activation;
+        let limit = arm.reserve_limit();
+        let saturated = crate::model::MuscleId::ALL
+            .iter()
+            .filter(|m| activation[m.index()] >= limit)
+            .map(|m| m.name())
+            .collect();
+        (saturated, limit)
+    }
+
     /// A warning when the muscles cannot hold the start posture: the arm
     /// then does not start at rest, and its gains were analysed where it
     /// comes to rest ([`Arm::rest_posture`]).
@@ -100,13 +107,7 @@ impl ArmFmu {
         let rest = arm.rest_posture().ok()??;
         let p = arm.parameters();
         let inputs = arm.inputs();
-        let activation = arm.outputs().activation;
-        let limit = arm.reserve_limit();
-        let saturated: Vec<&str> = crate::model::MuscleId::ALL
-            .iter()
-            .filter(|m| activation[m.index()] >= limit)
-            .map(|m| m.name())
-            .collect();
+        let (saturated, limit) = Self::saturated_muscles(arm);
         let limited = if saturated.is_empty() {
             String::new()
         } else {
