@@ -681,3 +681,37 @@ fn a_pd_controller_is_not_searched_for_a_rest_posture() {
     let sag = (arm.outputs().elbow_angle - 1.2).abs();
     assert!(sag > 1e-3, "the start is held: moved {sag:.2e} rad");
 }
+
+#[test]
+fn human_mode_warns_of_an_unheld_start_without_claiming_a_rest_posture() {
+    // 20 kg at 90°: beyond the flexors' strength. Human mode's settling is
+    // no fixed point where its voluntary command bends at the soft limit,
+    // so the posture a search finds held (0.46 rad) is not where the arm
+    // goes (full extension): no rest posture is claimed, but the start is
+    // warned about.
+    let mut p = Parameters::default();
+    p.hand_payload_mass = 20.0;
+    p.elbow_angle_start = 1.57;
+    let arm = Arm::initialized(p, Inputs::holding(1.57, 0.0), 0.0).unwrap();
+    assert!(!arm.holds_start().unwrap());
+    assert_eq!(arm.rest_posture().unwrap(), None);
+    let fmu = Fmu::new();
+    for (name, value) in [
+        ("hand.payload_mass", 20.0),
+        ("elbow.angle_start", 1.57),
+        ("elbow.target", 1.57),
+    ] {
+        assert_eq!(fmu.set_real(name, value), fmi2Status::fmi2OK, "{name}");
+    }
+    fmu.initialize_allowing_instability();
+    assert!(
+        fmu.log.has(
+            fmi2Status::fmi2Warning,
+            &["cannot hold the start posture", "moves away from it"]
+        ),
+        "{:?}",
+        fmu.log.entries()
+    );
+    let held = Arm::initialized(Parameters::default(), Inputs::holding(0.2, 0.0), 0.0).unwrap();
+    assert!(held.holds_start().unwrap());
+}

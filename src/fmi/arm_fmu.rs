@@ -101,10 +101,26 @@ impl ArmFmu {
     }
 
     /// A warning when the muscles cannot hold the start posture: the arm
-    /// then does not start at rest, and its gains were analysed where it
-    /// comes to rest ([`Arm::rest_posture`]).
+    /// then does not start at rest; in paper mode its gains were analysed
+    /// at the nearest held posture the way it moves ([`Arm::rest_posture`]).
     fn unheld_start_message(arm: &Arm) -> Option<String> {
-        let rest = arm.rest_posture().ok()??;
+        if arm.holds_start().ok()? {
+            return None;
+        }
+        let destination = match arm.rest_posture().ok().flatten() {
+            Some(rest) => format!(
+                "moves toward about elbow {:.4} rad, pronation {:.4} rad, the nearest posture {} \
+                 (the feedback gains are analysed there)",
+                rest.elbow_angle,
+                rest.forearm_angle,
+                if rest.at_range_end {
+                    "against the end of a joint's range"
+                } else {
+                    "where it is held"
+                }
+            ),
+            None => "moves away from it".to_string(),
+        };
         let p = arm.parameters();
         let inputs = arm.inputs();
         let (saturated, limit) = Self::saturated_muscles(arm);
@@ -117,21 +133,13 @@ impl ArmFmu {
             "fmi2ExitInitializationMode: the muscles cannot hold the start posture \
              (elbow.angle_start = {}, forearm.angle_start = {}, shoulder.flexion = {}, \
              hand.payload_mass = {} kg, cocontraction = {}){limited}: the arm does not start \
-             at rest but moves to about elbow {:.4} rad, pronation {:.4} rad, {} (the \
-             feedback gains are analysed there). Specify a posture nearer that, a lower \
-             cocontraction or a smaller load.",
+             at rest but {destination}. Specify another posture, a lower cocontraction or a \
+             smaller load.",
             p.elbow_angle_start,
             p.forearm_angle_start,
             inputs.shoulder_flexion,
             p.hand_payload_mass,
             inputs.cocontraction,
-            rest.elbow_angle,
-            rest.forearm_angle,
-            if rest.at_range_end {
-                "against the end of its range"
-            } else {
-                "where it is held"
-            }
         ))
     }
 

@@ -763,6 +763,18 @@ impl Arm {
         Arm::with_feedback_scale(parameters, inputs, self.start_time, self.feedback_scale)
     }
 
+    /// True when the muscles hold the start posture under the start
+    /// inputs, the specified angles there: settled, neither joint
+    /// accelerates by more than 1e-3 rad/s².
+    pub fn holds_start(&self) -> Result<bool, SetupError> {
+        let held = |a: f64| a.abs() <= UNHELD_ACCELERATION;
+        let p = &self.parameters;
+        let (elbow, forearm) = self
+            .holding(p.elbow_angle_start, p.forearm_angle_start)?
+            .accelerations();
+        Ok(held(elbow) && held(forearm))
+    }
+
     /// The joint accelerations (rad/s²) at this arm's state: zero within
     /// rounding where it is settled in a posture the muscles hold.
     fn accelerations(&self) -> (f64, f64) {
@@ -778,27 +790,27 @@ impl Arm {
     /// or its acceleration changes sign (a scan in steps of 0.01 rad, then
     /// bisection), or to the end of its range; the joints are swept again
     /// while one moved (a moved forearm changes the elbow's load). None
-    /// where the start posture is held, and where the joints that
-    /// accelerate are paper-mode PIDs without integral action (ki = 0:
-    /// their rest is an offset this search does not model).
+    /// where the start posture is held, where the joints that accelerate
+    /// are PIDs without integral action (ki = 0: their rest is an offset
+    /// this search does not model), and in human mode: its settling is no
+    /// fixed point where the voluntary command bends at its soft limit, so
+    /// a posture that settles held need not be where the arm rests (with
+    /// 20 kg at 90° the search found 0.46 rad, and the arm went to full
+    /// extension). Paper mode only, so.
     pub fn rest_posture(&self) -> Result<Option<RestPosture>, SetupError> {
         let held = |a: f64| a.abs() <= UNHELD_ACCELERATION;
-        let start = (
-            self.parameters.elbow_angle_start,
-            self.parameters.forearm_angle_start,
-        );
-        let (elbow, forearm) = self.holding(start.0, start.1)?.accelerations();
-        if held(elbow) && held(forearm) {
+        let p = &self.parameters;
+        if p.controller_mode == ControllerMode::Human || self.holds_start()? {
             return Ok(None);
         }
-        let p = &self.parameters;
+        let start = (p.elbow_angle_start, p.forearm_angle_start);
         let searched = |joint: usize| {
             let gains = if joint == 0 {
                 &p.pid_elbow
             } else {
                 &p.pid_forearm
             };
-            p.controller_mode == ControllerMode::Human || gains.ki > 0.0
+            gains.ki > 0.0
         };
         let ranges = [
             self.physics.elbow_joint.range,
