@@ -60,8 +60,6 @@ impl ArmFmu {
         .map_err(|e| e.to_string())
     }
 
-    /// What the stability analysis at initialization found, for the log:
-    /// a warning (unstable with the gains in force) or a note (gains adapted).
     /// A warning when a muscle needs nearly all its activation just to hold
     /// the start posture: the hold then has no reserve, and a perturbation
     /// may not be recovered (the linear analysis cannot see a saturation).
@@ -143,6 +141,9 @@ impl ArmFmu {
         ))
     }
 
+    /// What the stability analysis at initialization found, for the log: a
+    /// warning (unstable, neutral or slowly decaying with the gains in force,
+    /// or no reserve) or a note (gains adapted).
     fn stability_message(arm: &Arm) -> Option<(fmi2Status, String)> {
         let p = arm.parameters();
         let scale = arm.feedback_scale();
