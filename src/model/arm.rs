@@ -494,7 +494,9 @@ impl Arm {
         // the rest posture in a limit cycle.
         // (Where that search or hold fails, the start is analysed, as
         // before it.)
-        if let Ok(Some(rest)) = arm.rest_posture() {
+        // (`arm` holds the start already: its accelerations are the ones
+        // `rest_posture` would settle another arm for.)
+        if let Ok(Some(rest)) = arm.rest_posture_from(arm.accelerations()) {
             if let Ok(resting) = arm.holding(rest.elbow_angle, rest.forearm_angle) {
                 arm = resting;
             }
@@ -767,12 +769,17 @@ impl Arm {
     /// inputs, the specified angles there: settled, neither joint
     /// accelerates by more than 1e-3 rad/s².
     pub fn holds_start(&self) -> Result<bool, SetupError> {
-        let held = |a: f64| a.abs() <= UNHELD_ACCELERATION;
+        let (elbow, forearm) = self.start_accelerations()?;
+        Ok(is_held(elbow) && is_held(forearm))
+    }
+
+    /// The joint accelerations (rad/s²) of an arm settled holding the start
+    /// posture under the start inputs.
+    fn start_accelerations(&self) -> Result<(f64, f64), SetupError> {
         let p = &self.parameters;
-        let (elbow, forearm) = self
+        Ok(self
             .holding(p.elbow_angle_start, p.forearm_angle_start)?
-            .accelerations();
-        Ok(held(elbow) && held(forearm))
+            .accelerations())
     }
 
     /// The joint accelerations (rad/s²) at this arm's state: zero within
@@ -798,9 +805,21 @@ impl Arm {
     /// 20 kg at 90° the search found 0.46 rad, and the arm went to full
     /// extension). Paper mode only, so.
     pub fn rest_posture(&self) -> Result<Option<RestPosture>, SetupError> {
-        let held = |a: f64| a.abs() <= UNHELD_ACCELERATION;
+        if self.parameters.controller_mode == ControllerMode::Human {
+            return Ok(None);
+        }
+        self.rest_posture_from(self.start_accelerations()?)
+    }
+
+    /// [`Arm::rest_posture`], given the accelerations (elbow, pronation;
+    /// rad/s²) of the arm settled holding the start posture.
+    fn rest_posture_from(
+        &self,
+        start_accelerations: (f64, f64),
+    ) -> Result<Option<RestPosture>, SetupError> {
         let p = &self.parameters;
-        if p.controller_mode == ControllerMode::Human || self.holds_start()? {
+        let (elbow, forearm) = start_accelerations;
+        if p.controller_mode == ControllerMode::Human || (is_held(elbow) && is_held(forearm)) {
             return Ok(None);
         }
         let start = (p.elbow_angle_start, p.forearm_angle_start);
@@ -840,12 +859,12 @@ impl Arm {
                     Ok(if joint == 0 { elbow } else { forearm })
                 };
                 let pull = acceleration((rest.elbow_angle, rest.forearm_angle))?;
-                if held(pull) {
+                if is_held(pull) {
                     continue;
                 }
                 moved = true;
                 // Held, or past the angle where the joint would be.
-                let arrived = |a: f64| held(a) || a.signum() != pull.signum();
+                let arrived = |a: f64| is_held(a) || a.signum() != pull.signum();
                 let end = if pull > 0.0 { range.1 } else { range.0 };
                 let mut unheld = [rest.elbow_angle, rest.forearm_angle][joint];
                 let mut arrival = None;
@@ -2299,6 +2318,12 @@ fn root_in_bracket(
         }
     }
     0.5 * (low + high)
+}
+
+/// True when a joint acceleration (rad/s²) of a settled posture is small
+/// enough for the muscles to hold it ([`UNHELD_ACCELERATION`]).
+fn is_held(acceleration: f64) -> bool {
+    acceleration.abs() <= UNHELD_ACCELERATION
 }
 
 /// The least integer not below `x` by more than rounding (a relative 1e-9):
