@@ -424,7 +424,8 @@ impl Arm {
     pub fn new(parameters: Parameters, inputs: Inputs, start_time: f64) -> Result<Arm, SetupError> {
         parameters.validate()?;
         inputs.validate()?;
-        let physics = Physics::new(&parameters);
+        let mut physics = Physics::new(&parameters);
+        physics.paths.hold_shoulder_at(inputs.shoulder_flexion);
         let capacity = delay_line_capacity(&parameters);
         let mut arm = Arm {
             parameters,
@@ -1356,6 +1357,7 @@ impl Arm {
             // three values stays the one it set).
             if inputs.upper_arm() != self.inputs.upper_arm() {
                 self.inputs_time = self.time;
+                self.physics.paths.hold_shoulder_at(inputs.shoulder_flexion);
             }
             self.inputs = inputs;
             self.invalidate_outputs();
@@ -1373,6 +1375,7 @@ impl Arm {
         if inputs != self.inputs {
             if inputs.upper_arm() != self.inputs.upper_arm() {
                 self.inputs_time = self.time;
+                self.physics.paths.hold_shoulder_at(inputs.shoulder_flexion);
             }
             self.inputs = inputs;
             self.invalidate_outputs();
@@ -1658,7 +1661,8 @@ impl Arm {
             );
             // The estimate falls as h⁴: the count that would just meet the
             // tolerance.
-            let asked = substeps as f64 * (error / MAX_LOCAL_ERROR).powf(0.25);
+            // (Two square roots: a tenth of the cost of `powf(0.25)`.)
+            let asked = substeps as f64 * (error / MAX_LOCAL_ERROR).sqrt().sqrt();
             // A non-finite estimate (a non-finite rate) is accepted: the
             // caller reports the non-finite state.
             if !error.is_finite() || error <= MAX_LOCAL_ERROR || substeps >= most {
@@ -2045,18 +2049,22 @@ impl Arm {
         // ago − angle).
         let (elbow_gains, forearm_gains) = self.feedback_gains();
         let options = p.pid_options();
-        let (voluntary, references, allocation) = match p.controller_mode {
+        // (Assigned in place rather than returned from the match as one
+        // tuple, which paper mode paid for with a copy of the allocation it
+        // does not have: a fiftieth of its rate evaluation.)
+        let mut voluntary = [0.0; MUSCLE_COUNT];
+        let mut allocation = None;
+        let references = match p.controller_mode {
             ControllerMode::Paper => {
                 let (elbow_target, forearm_target) = self.clamped_targets();
-                (
-                    [0.0; MUSCLE_COUNT],
-                    [(elbow_target, 0.0), (forearm_target, 0.0)],
-                    None,
-                )
+                [(elbow_target, 0.0), (forearm_target, 0.0)]
             }
             ControllerMode::Human => {
-                let (voluntary, wanted, allocation) =
+                let wanted;
+                let human_allocation;
+                (voluntary, wanted, human_allocation) =
                     self.voluntary_command(state, upper_arm.flexion, &mut rate);
+                allocation = Some((wanted, human_allocation));
                 let m = &state.model;
                 let (angles, velocities) = match &delayed {
                     Some(c) => (c.model_angles, c.model_velocities),
@@ -2065,11 +2073,7 @@ impl Arm {
                         [m.elbow_velocity, m.forearm_velocity],
                     ),
                 };
-                (
-                    voluntary,
-                    [(angles[0], velocities[0]), (angles[1], velocities[1])],
-                    Some((wanted, allocation)),
-                )
+                [(angles[0], velocities[0]), (angles[1], velocities[1])]
             }
         };
         let pid = |gains, reference: (f64, f64), angle: f64, velocity: f64, integral, filtered| {
@@ -2124,8 +2128,12 @@ impl Arm {
                 None => [0.0; MUSCLE_COUNT],
             },
         };
-        let excitation: [f64; MUSCLE_COUNT] =
-            std::array::from_fn(|m| (voluntary[m] + feedback[m]).clamp(0.0, 1.0));
+        let excitation: [f64; MUSCLE_COUNT] = match p.controller_mode {
+            // The paper's excitations are clamped already (and there is no
+            // voluntary command to add).
+            ControllerMode::Paper if self.describing_amplitude == 0.0 => feedback,
+            _ => std::array::from_fn(|m| (voluntary[m] + feedback[m]).clamp(0.0, 1.0)),
+        };
         let m = &state.model;
         let command = Command {
             excitation,

@@ -19,11 +19,17 @@ pub fn rk4_step_from(
     h: f64,
     live: LiveParts,
 ) -> (State, State) {
-    let k1 = *k1;
-    let k2 = rate(0, time + 0.5 * h, &state.add_scaled(&k1, 0.5 * h, live));
-    let k3 = rate(1, time + 0.5 * h, &state.add_scaled(&k2, 0.5 * h, live));
-    let k4 = rate(2, time + h, &state.add_scaled(&k3, h, live));
-    let mut next = state.add_scaled(&k1, h / 6.0, live);
+    // One stage state for the three stages: its parts that do not evolve
+    // are copied once.
+    let mut stage = *state;
+    stage.set_to_sum(state, k1, 0.5 * h, live);
+    let k2 = rate(0, time + 0.5 * h, &stage);
+    stage.set_to_sum(state, &k2, 0.5 * h, live);
+    let k3 = rate(1, time + 0.5 * h, &stage);
+    stage.set_to_sum(state, &k3, h, live);
+    let k4 = rate(2, time + h, &stage);
+    let mut next = stage;
+    next.set_to_sum(state, k1, h / 6.0, live);
     next.accumulate(&k2, h / 3.0, live);
     next.accumulate(&k3, h / 3.0, live);
     next.accumulate(&k4, h / 6.0, live);

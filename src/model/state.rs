@@ -140,6 +140,15 @@ impl State {
         sum
     }
 
+    /// Sets the `live` parts to `base + h·rate` (the others are left as
+    /// they are): [`State::add_scaled`] into a state kept across RK4's
+    /// stages, which copies the parts that do not evolve once per step
+    /// rather than at every stage.
+    pub fn set_to_sum(&mut self, base: &State, rate: &State, h: f64, live: LiveParts) {
+        self.zip_with(base, live, |a, b| *a = b);
+        self.accumulate(rate, h, live);
+    }
+
     /// `self += h·rate` in the `live` parts.
     pub fn accumulate(&mut self, rate: &State, h: f64, live: LiveParts) {
         self.zip_with(rate, live, |a, r| *a += h * r);
@@ -166,9 +175,10 @@ impl State {
 
     /// True when every component is finite.
     pub fn is_finite(&self) -> bool {
-        let mut copy = *self;
+        // Read through a zero state rather than a copy of this one (a copy
+        // per step).
         let mut finite = true;
-        copy.zip_with(self, LiveParts::ALL, |_, v| finite &= v.is_finite());
+        State::zero().zip_with(self, LiveParts::ALL, |_, v| finite &= v.is_finite());
         finite
     }
 

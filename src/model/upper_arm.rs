@@ -45,6 +45,11 @@ impl UpperArmMotion {
         if elapsed == 0.0 {
             return *self;
         }
+        if self.flexion_velocity == 0.0 && self.flexion_acceleration == 0.0 {
+            // Held still (the usual case): the same as below, without the
+            // arithmetic of every rate evaluation.
+            return UpperArmMotion::held(self.flexion.clamp(flexion_range.0, flexion_range.1));
+        }
         let (q, w, a) = (
             self.flexion,
             self.flexion_velocity,
@@ -84,6 +89,11 @@ impl UpperArmMotion {
     /// joint centre, for an upper arm `length` (m) long: L·(q̈·u′ − q̇²·u),
     /// tangential and centripetal.
     pub fn elbow_acceleration(&self, length: f64) -> Vector3<f64> {
+        // Held still (the usual case): exactly zero, without the sine and
+        // cosine of the flexion (a twelfth of a rate evaluation).
+        if self.flexion_velocity == 0.0 && self.flexion_acceleration == 0.0 {
+            return Vector3::zeros();
+        }
         (forearm_axis_derivative(self.flexion) * self.flexion_acceleration
             - self.axis() * (self.flexion_velocity * self.flexion_velocity))
             * length

@@ -42,13 +42,18 @@ const FOREARM_ONLY: usize = 4;
 const MIXED_START: usize = 9;
 pub(super) const MONOMIAL_COUNT: usize = 19;
 
-/// The monomials of `MONOMIALS` and their two partial derivatives at one
-/// pose: computed once per pose and shared by all muscles.
+/// The powers of both angles at one pose and their slopes, from which the
+/// monomials of `MONOMIALS` and their partial derivatives are formed where
+/// they are summed ([`PolynomialSums::at_pose`]): computed once per pose
+/// and shared by all muscles.
 #[derive(Debug, Clone, Copy)]
 pub struct Pose {
-    pub(super) value: [f64; MONOMIAL_COUNT],
-    pub(super) elbow_slope: [f64; MONOMIAL_COUNT],
-    pub(super) forearm_slope: [f64; MONOMIAL_COUNT],
+    /// θe^n and n·θe^(n−1) for n = 0 … [`MAX_POWER`].
+    elbow: [f64; MAX_POWER + 1],
+    elbow_slope: [f64; MAX_POWER + 1],
+    /// θp^n and n·θp^(n−1).
+    forearm: [f64; MAX_POWER + 1],
+    forearm_slope: [f64; MAX_POWER + 1],
 }
 
 /// θ^n and its slope n·θ^(n−1) (0 for n = 0) for n = 0 … [`MAX_POWER`].
@@ -67,29 +72,24 @@ impl Pose {
     pub fn new(elbow_angle: f64, forearm_angle: f64) -> Self {
         let (elbow, elbow_slope) = powers_and_slopes(elbow_angle);
         let (forearm, forearm_slope) = powers_and_slopes(forearm_angle);
-        let mut pose = Pose {
-            value: [0.0; MONOMIAL_COUNT],
-            elbow_slope: [0.0; MONOMIAL_COUNT],
-            forearm_slope: [0.0; MONOMIAL_COUNT],
-        };
-        // The groups of [`MONOMIALS`] in their order, as loops the compiler
-        // unrolls with every index folded (a loop over the table itself was
-        // not: twice the instructions of the whole path sum);
-        // `the_pose_holds_each_monomial_of_the_table` checks the two agree.
-        pose.value[..FOREARM_ONLY].copy_from_slice(&forearm[1..=FOREARM_ONLY]);
-        pose.forearm_slope[..FOREARM_ONLY].copy_from_slice(&forearm_slope[1..=FOREARM_ONLY]);
-        pose.value[FOREARM_ONLY..MIXED_START].copy_from_slice(&elbow[1..]);
-        pose.elbow_slope[FOREARM_ONLY..MIXED_START].copy_from_slice(&elbow_slope[1..]);
-        let mut k = MIXED_START;
-        for i in 1..MAX_POWER {
-            for j in 1..=(MAX_POWER - i).min(FOREARM_ONLY) {
-                pose.value[k] = elbow[i] * forearm[j];
-                pose.elbow_slope[k] = elbow_slope[i] * forearm[j];
-                pose.forearm_slope[k] = elbow[i] * forearm_slope[j];
-                k += 1;
-            }
+        Pose {
+            elbow,
+            elbow_slope,
+            forearm,
+            forearm_slope,
         }
-        pose
+    }
+
+    /// Monomial `k` of [`MONOMIALS`], θe^i·θp^j, and its partial
+    /// derivatives (∂/∂θe, ∂/∂θp).
+    #[inline(always)]
+    fn monomial(&self, k: usize) -> [f64; 3] {
+        let (i, j) = MONOMIALS[k];
+        [
+            self.elbow[i] * self.forearm[j],
+            self.elbow_slope[i] * self.forearm[j],
+            self.elbow[i] * self.forearm_slope[j],
+        ]
     }
 }
 
@@ -111,36 +111,51 @@ pub(super) struct PolynomialSums<const L: usize> {
 
 impl<const L: usize> PolynomialSums<L> {
     /// The sums of the first `L` polynomials whose coefficients stand by
-    /// monomial (row) and polynomial (lane), at a pose. The one summation of
-    /// every path evaluation, so all agree bit for bit.
+    /// monomial (row) and polynomial (lane), at a pose, of which only the
+    /// first `M` have mixed terms (θe^i·θp^j with i, j > 0; the others'
+    /// are zero: [`PathPolynomial::has_mixed_terms`]). The one summation of
+    /// every path evaluation, so all agree bit for bit (a lane's sum skips
+    /// only terms that would add an exact zero).
     // Index loops over constant ranges: they unroll with the indices folded
     // (the iterator form clippy suggests cost 3-5 % more instructions per
     // simulated second).
     #[allow(clippy::needless_range_loop)]
-    pub(super) fn at_pose<const W: usize>(
+    pub(super) fn at_pose<const W: usize, const M: usize>(
         coefficients: &[[f64; W]; MONOMIAL_COUNT],
         pose: &Pose,
     ) -> Self {
+        const { assert!(M <= L && L <= W) };
         let [mut value, mut elbow_slope, mut forearm_slope] = [[0.0; L]; 3];
         // A monomial without θe (θp) has no slope in it: its group skips
-        // that sum rather than adding zeros.
-        let add = |sums: &mut [f64; L], row: &[f64; W], factor: f64| {
-            for lane in 0..L {
+        // that sum rather than adding zeros; so does a lane without mixed
+        // terms in the mixed group.
+        let add = |sums: &mut [f64; L], row: &[f64; W], factor: f64, lanes: usize| {
+            for lane in 0..lanes {
                 sums[lane] += row[lane] * factor;
             }
         };
+        // A single power (θe^0 or θp^0 = 1) is taken as it is, not
+        // multiplied by 1.0.
         for k in 0..FOREARM_ONLY {
-            add(&mut value, &coefficients[k], pose.value[k]);
-            add(&mut forearm_slope, &coefficients[k], pose.forearm_slope[k]);
+            let j = MONOMIALS[k].1;
+            add(&mut value, &coefficients[k], pose.forearm[j], L);
+            add(
+                &mut forearm_slope,
+                &coefficients[k],
+                pose.forearm_slope[j],
+                L,
+            );
         }
         for k in FOREARM_ONLY..MIXED_START {
-            add(&mut value, &coefficients[k], pose.value[k]);
-            add(&mut elbow_slope, &coefficients[k], pose.elbow_slope[k]);
+            let i = MONOMIALS[k].0;
+            add(&mut value, &coefficients[k], pose.elbow[i], L);
+            add(&mut elbow_slope, &coefficients[k], pose.elbow_slope[i], L);
         }
         for k in MIXED_START..MONOMIAL_COUNT {
-            add(&mut value, &coefficients[k], pose.value[k]);
-            add(&mut elbow_slope, &coefficients[k], pose.elbow_slope[k]);
-            add(&mut forearm_slope, &coefficients[k], pose.forearm_slope[k]);
+            let [monomial, elbow_derivative, forearm_derivative] = pose.monomial(k);
+            add(&mut value, &coefficients[k], monomial, M);
+            add(&mut elbow_slope, &coefficients[k], elbow_derivative, M);
+            add(&mut forearm_slope, &coefficients[k], forearm_derivative, M);
         }
         PolynomialSums {
             value,
@@ -179,9 +194,15 @@ impl PathPolynomial {
         PathPolynomial { coefficients }
     }
 
+    /// Whether any monomial with both angles (θe^i·θp^j, i, j > 0) has a
+    /// coefficient: not for a muscle crossing one joint only.
+    pub fn has_mixed_terms(&self) -> bool {
+        self.coefficients[MIXED_START..].iter().any(|&c| c != 0.0)
+    }
+
     /// P, ∂P/∂θe and ∂P/∂θp at a pose.
     fn at_pose(&self, pose: &Pose) -> PolynomialSums<1> {
-        PolynomialSums::at_pose(&self.coefficients.map(|c| [c]), pose)
+        PolynomialSums::at_pose::<1, 1>(&self.coefficients.map(|c| [c]), pose)
     }
 }
 
@@ -276,7 +297,7 @@ mod tests {
                 slope(elbow, i) * power(forearm, j),
                 power(elbow, i) * slope(forearm, j),
             ];
-            let got = [pose.value[k], pose.elbow_slope[k], pose.forearm_slope[k]];
+            let got = pose.monomial(k);
             for (g, e) in got.iter().zip(expected) {
                 assert!(
                     (g - e).abs() <= 1e-14 * e.abs().max(1.0),
