@@ -1768,11 +1768,15 @@ impl Arm {
         let elbow_inertia = segments.elbow_inertia_axisymmetric;
         let axial_inertia = segments.forearm_axial_inertia;
         let mut omega = 0.0_f64;
-        let mut motions = [state.joint_motion(), state.model.joint_motion()];
-        if !self.parameters.live_parts().internal_model {
-            motions[1] = motions[0];
-        }
-        for motion in motions {
+        let motions = [state.joint_motion(), state.model.joint_motion()];
+        // Without the internal model (paper mode) its motion is not the
+        // arm's to bound.
+        let modelled = if self.parameters.live_parts().internal_model {
+            2
+        } else {
+            1
+        };
+        for motion in &motions[..modelled] {
             omega = omega
                 .max(frequency(
                     &self.physics.elbow_joint,

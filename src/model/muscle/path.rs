@@ -113,18 +113,20 @@ impl<const L: usize> PolynomialSums<L> {
     /// The sums of the first `L` polynomials whose coefficients stand by
     /// monomial (row) and polynomial (lane), at a pose, of which only the
     /// first `M` have mixed terms (θe^i·θp^j with i, j > 0; the others'
-    /// are zero: [`PathPolynomial::has_mixed_terms`]). The one summation of
+    /// are zero: [`PathPolynomial::has_mixed_terms`]) and only the first
+    /// `F` terms in θp alone ([`PathPolynomial::has_forearm_terms`]). The
+    /// one summation of
     /// every path evaluation, so all agree bit for bit (a lane's sum skips
     /// only terms that would add an exact zero).
     // Index loops over constant ranges: they unroll with the indices folded
     // (the iterator form clippy suggests cost 3-5 % more instructions per
     // simulated second).
     #[allow(clippy::needless_range_loop)]
-    pub(super) fn at_pose<const W: usize, const M: usize>(
+    pub(super) fn at_pose<const W: usize, const M: usize, const F: usize>(
         coefficients: &[[f64; W]; MONOMIAL_COUNT],
         pose: &Pose,
     ) -> Self {
-        const { assert!(M <= L && L <= W) };
+        const { assert!(M <= L && F <= L && L <= W) };
         let [mut value, mut elbow_slope, mut forearm_slope] = [[0.0; L]; 3];
         // A monomial without θe (θp) has no slope in it: its group skips
         // that sum rather than adding zeros; so does a lane without mixed
@@ -138,12 +140,12 @@ impl<const L: usize> PolynomialSums<L> {
         // multiplied by 1.0.
         for k in 0..FOREARM_ONLY {
             let j = MONOMIALS[k].1;
-            add(&mut value, &coefficients[k], pose.forearm[j], L);
+            add(&mut value, &coefficients[k], pose.forearm[j], F);
             add(
                 &mut forearm_slope,
                 &coefficients[k],
                 pose.forearm_slope[j],
-                L,
+                F,
             );
         }
         for k in FOREARM_ONLY..MIXED_START {
@@ -200,9 +202,15 @@ impl PathPolynomial {
         self.coefficients[MIXED_START..].iter().any(|&c| c != 0.0)
     }
 
+    /// Whether any monomial in θp alone has a coefficient: not for a muscle
+    /// crossing the elbow only.
+    pub fn has_forearm_terms(&self) -> bool {
+        self.coefficients[..FOREARM_ONLY].iter().any(|&c| c != 0.0)
+    }
+
     /// P, ∂P/∂θe and ∂P/∂θp at a pose.
     fn at_pose(&self, pose: &Pose) -> PolynomialSums<1> {
-        PolynomialSums::at_pose::<1, 1>(&self.coefficients.map(|c| [c]), pose)
+        PolynomialSums::at_pose::<1, 1, 1>(&self.coefficients.map(|c| [c]), pose)
     }
 }
 

@@ -4,8 +4,10 @@
 //! each monomial of the pose multiplies one row of coefficients: a
 //! matrix-vector product the compiler vectorises, 6 polynomials for 9 paths.
 //! Those with mixed terms (θe^i·θp^j, both powers > 0: BIC, BRD and PT,
-//! whose are rounding noise of its fit, ~1e-14) come first, so that the ten
-//! mixed rows are summed over their lanes only (four: two vector registers).
+//! whose are rounding noise of its fit, ~1e-14) come first, then the other
+//! one with terms in θp (SUP), then those of the elbow alone (TRI, BRA): the
+//! ten mixed rows and the four rows in θp alone are summed over the first
+//! four lanes only (two vector registers).
 //! The sums are `PolynomialSums::at_pose`, which each muscle's own
 //! `path.at_pose` uses too, so the results agree bit for bit. The muscles
 //! crossing the shoulder add their length change with its flexion.
@@ -19,6 +21,7 @@ use super::{MuscleProperties, ShoulderPath, MUSCLE_COUNT};
 /// otherwise all nine lanes are, mixed terms and all.
 const NARROW_LANES: usize = 6;
 const NARROW_MIXED_LANES: usize = 4;
+const NARROW_FOREARM_LANES: usize = 4;
 
 /// The muscles' paths: coefficients by monomial (row) and distinct
 /// polynomial (column), and each muscle's polynomial and length constant.
@@ -26,8 +29,10 @@ const NARROW_MIXED_LANES: usize = 4;
 pub struct PathGeometry {
     coefficients: [[f64; MUSCLE_COUNT]; MONOMIAL_COUNT],
     polynomial_count: usize,
-    /// How many of the polynomials (the first ones) have mixed terms.
+    /// How many of the polynomials (the first ones) have mixed terms, and
+    /// how many mixed terms or terms in θp alone.
     mixed_count: usize,
+    forearm_count: usize,
     polynomial_of: [usize; MUSCLE_COUNT],
     length_constant: [f64; MUSCLE_COUNT],
     /// Each biarticular muscle's shoulder path and its length change at the
@@ -53,14 +58,15 @@ struct ShoulderTerms {
 impl PathGeometry {
     /// The geometry of the muscles' paths.
     pub fn new(muscles: &[MuscleProperties; MUSCLE_COUNT]) -> Self {
-        // The distinct polynomials, those with mixed terms first.
+        // The distinct polynomials: those with mixed terms first, then
+        // those with terms in θp alone.
         let mut distinct: Vec<PathPolynomial> = Vec::with_capacity(MUSCLE_COUNT);
         for muscle in muscles {
             if !distinct.contains(&muscle.path.polynomial) {
                 distinct.push(muscle.path.polynomial);
             }
         }
-        distinct.sort_by_key(|p| !p.has_mixed_terms());
+        distinct.sort_by_key(|p| (!p.has_mixed_terms(), !p.has_forearm_terms()));
         let polynomial_of = muscles.map(|muscle| {
             distinct
                 .iter()
@@ -77,6 +83,10 @@ impl PathGeometry {
             }),
             polynomial_count: distinct.len(),
             mixed_count: distinct.iter().filter(|p| p.has_mixed_terms()).count(),
+            forearm_count: distinct
+                .iter()
+                .filter(|p| p.has_mixed_terms() || p.has_forearm_terms())
+                .count(),
             polynomial_of,
             length_constant: muscles.map(|m| m.path.length_constant),
             shoulder,
@@ -120,13 +130,18 @@ impl PathGeometry {
     /// The paths over elbow and forearm alone (the shoulder as the
     /// muscles' paths were taken).
     fn at_elbow_and_forearm(&self, pose: &Pose) -> [PathPoint; MUSCLE_COUNT] {
-        if self.polynomial_count <= NARROW_LANES && self.mixed_count <= NARROW_MIXED_LANES {
+        if self.polynomial_count <= NARROW_LANES
+            && self.mixed_count <= NARROW_MIXED_LANES
+            && self.forearm_count <= NARROW_FOREARM_LANES
+        {
             self.paths(&PolynomialSums::<NARROW_LANES>::at_pose::<
                 MUSCLE_COUNT,
                 NARROW_MIXED_LANES,
+                NARROW_FOREARM_LANES,
             >(&self.coefficients, pose))
         } else {
             self.paths(&PolynomialSums::<MUSCLE_COUNT>::at_pose::<
+                MUSCLE_COUNT,
                 MUSCLE_COUNT,
                 MUSCLE_COUNT,
             >(&self.coefficients, pose))
