@@ -213,8 +213,11 @@ fn smooth_min_and_slopes(a: f64, b: f64) -> (f64, f64, f64) {
     }
     let (small, large) = if a < b { (a, b) } else { (b, a) };
     let ratio = small / large;
-    let m =
-        small / (1.0 + ratio.powi(SMOOTH_MIN_EXPONENT)).powf(1.0 / f64::from(SMOOTH_MIN_EXPONENT));
+    // The eighth root as three square roots (each correctly rounded): a
+    // few instructions where `powf` took some 130, a sixth of the default
+    // configuration's stepping.
+    const { assert!(SMOOTH_MIN_EXPONENT == 8) };
+    let m = small / (1.0 + ratio.powi(SMOOTH_MIN_EXPONENT)).sqrt().sqrt().sqrt();
     let slope = |x: f64| (m / x).powi(SMOOTH_MIN_EXPONENT + 1);
     (m, slope(a), slope(b))
 }
