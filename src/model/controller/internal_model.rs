@@ -567,6 +567,19 @@ impl Allocation {
         // correctors' `corrector_moment`, then the correctors for the
         // pronation moment left after the groups' side effect; returns the
         // active states and the correctors' own elbow moment.
+        // Each muscle's share of the flexor and of the extensor group's
+        // level (0 or 1 but for the relieved flexors), so that a sweep adds
+        // both levels without a branch per muscle: a share of 1 adds the
+        // level itself and one of 0 adds an exact zero (the levels are
+        // finite), so the states are those of adding the one level.
+        let group_shares: [(f64, f64); MUSCLE_COUNT] =
+            std::array::from_fn(|m| match MUSCLE_ROLES[m].elbow {
+                _ if biceps.contains(&m) => (shares.biceps, 0.0),
+                _ if m == brd => (shares.brachioradialis, 0.0),
+                r if r > 0.0 => (1.0, 0.0),
+                r if r < 0.0 => (0.0, 1.0),
+                _ => (0.0, 0.0),
+            });
         let sweep = |corrector_moment: f64| {
             let (flexion, extension) =
                 smooth_split(elbow_needed - corrector_moment, self.elbow_tone);
@@ -574,14 +587,10 @@ impl Allocation {
                 level(flexion, flexor_capacity, self.flexor_room),
                 level(extension, self.extensor_capacity, self.extensor_room),
             );
-            let mut active: [f64; MUSCLE_COUNT] =
-                std::array::from_fn(|m| match MUSCLE_ROLES[m].elbow {
-                    _ if biceps.contains(&m) => baseline[m] + shares.biceps * flexor_level,
-                    _ if m == brd => baseline[m] + shares.brachioradialis * flexor_level,
-                    r if r > 0.0 => baseline[m] + flexor_level,
-                    r if r < 0.0 => baseline[m] + extensor_level,
-                    _ => baseline[m],
-                });
+            let mut active: [f64; MUSCLE_COUNT] = std::array::from_fn(|m| {
+                let (flexor_share, extensor_share) = group_shares[m];
+                baseline[m] + flexor_share * flexor_level + extensor_share * extensor_level
+            });
             let side_effect: f64 = (0..MUSCLE_COUNT)
                 .map(|m| (active[m] - baseline[m]) * moments[m].1)
                 .sum();
