@@ -11,6 +11,7 @@ mod fmi_common;
 use activearm::fmi::fmi2Status;
 use activearm::model::arm::GainFactors;
 use activearm::model::controller::{Allocation, DesiredMotion};
+use activearm::model::stability::GROWTH_RESOLUTION;
 use activearm::model::{Arm, Inputs, Parameters};
 use fmi_common::Fmu;
 
@@ -554,13 +555,25 @@ fn gains_are_analysed_where_an_unheld_start_comes_to_rest() {
     // accelerates), every candidate showed the neutral mode of the wound-up
     // forearm integral (growing at 1e-5 1/s by the analysis), the search
     // chose by that noise, and the grid's pulse grew into a 0.5 rad swing
-    // of both joints. Analysed where the forearm comes to rest, without
-    // the decoupled integral, the chosen gains decay (at the start they
-    // read as neutral, 2e-4 1/s).
+    // of both joints (before the resolution rule below). Analysed where
+    // the forearm comes to rest, without the decoupled integral, the
+    // chosen gains read as decaying (at the start as neutral, 2e-4 1/s).
     let (p, inputs) = literal_paper_where_pronation_cannot_be_held(std::f64::consts::FRAC_PI_4);
     let arm = Arm::initialized(p, inputs, 0.0).unwrap();
     let growth = arm.feedback_scale().growth_rate;
-    assert!(growth < 0.0, "the chosen gains grow at {growth} 1/s");
+    // Not growing by more than the analysis resolves. Its sign below that
+    // is noise: a refit of PT's path without its ~1e-14 mixed terms (a
+    // 1e-13 m change of its moment arms) read these same gains at the same
+    // rest posture as growing at 2.4e-4 1/s instead of decaying at 7.9e-3,
+    // which is what analysing the start reads too. Since the resolution
+    // rule ranks such gains by their oscillations, this posture no longer
+    // tells the rest posture's analysis from the start's (with the search
+    // switched off this test passes too); it asserts the rest posture, the
+    // pulse dying out and the arm coming to rest there.
+    assert!(
+        growth < GROWTH_RESOLUTION,
+        "the chosen gains grow at {growth} 1/s"
+    );
     let rest = arm.rest_posture().unwrap().expect("the start is not held");
     let (elbow, forearm) = (rest.elbow_angle, rest.forearm_angle);
     assert!((elbow - 2.2).abs() < 1e-9, "elbow {elbow}");
@@ -648,10 +661,7 @@ fn gains_the_analysis_cannot_tell_from_neutral_are_ranked_by_their_oscillations(
     let (p, inputs) = literal_paper_where_pronation_cannot_be_held(std::f64::consts::FRAC_PI_2);
     let arm = Arm::initialized(p, inputs, 0.0).unwrap();
     let growth = arm.feedback_scale().growth_rate;
-    assert!(
-        growth.abs() < activearm::model::stability::GROWTH_RESOLUTION,
-        "growth {growth} 1/s"
-    );
+    assert!(growth.abs() < GROWTH_RESOLUTION, "growth {growth} 1/s");
     let (elbow, forearm) = swing_after_the_grids_pulse(arm);
     assert!(
         elbow <= 0.005 && forearm <= 0.005,

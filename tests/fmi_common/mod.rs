@@ -158,9 +158,11 @@ impl Fmu {
 
     /// Set up (start 0, no stop time) and initialized, for configurations
     /// beyond the tuned ones (extreme parameters): fmi2ExitInitializationMode
-    /// may warn that the closed loop at the start posture is unstable (or
-    /// would be under a fore-aft vehicle load) or that the hold has no
-    /// reserve, and must not fail or warn for anything else.
+    /// may warn that the closed loop at the start posture is unstable,
+    /// neutral within the analysis's resolution or decays only slowly (or
+    /// would grow under a fore-aft vehicle load, or holding other elbow
+    /// angles) or that the hold has no reserve, and must not fail or warn
+    /// for anything else.
     /// Returns its status.
     pub fn initialize_allowing_instability(&self) -> fmi2Status {
         let status = unsafe {
@@ -186,6 +188,15 @@ impl Fmu {
                 ) || self.log.has(
                     fmi2Status::fmi2Warning,
                     &["fmi2ExitInitializationMode", "fore-aft vehicle load"]
+                ) || self.log.has(
+                    fmi2Status::fmi2Warning,
+                    &[
+                        "fmi2ExitInitializationMode",
+                        "neutral within the analysis's resolution"
+                    ]
+                ) || self.log.has(
+                    fmi2Status::fmi2Warning,
+                    &["fmi2ExitInitializationMode", "will oscillate"]
                 ),
                 "a warning other than the stability analysis': {:?}",
                 self.log.entries()
