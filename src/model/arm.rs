@@ -2110,13 +2110,21 @@ impl Arm {
         rate.forearm_error_integral = forearm_pid.integral_rate;
         rate.elbow_filtered_error = elbow_pid.filtered_error_rate;
         rate.forearm_filtered_error = forearm_pid.filtered_error_rate;
-        let feedback = match p.controller_mode {
-            ControllerMode::Paper if self.describing_amplitude > 0.0 => describing_excitations(
-                elbow_pid.output,
-                forearm_pid.output,
-                self.inputs.cocontraction,
-                self.describing_amplitude,
-            ),
+        // The excitations: the voluntary command plus the feedback,
+        // clamped; the paper's role-signed sums are clamped already (and it
+        // has no voluntary command to add).
+        let with_voluntary = |feedback: [f64; MUSCLE_COUNT]| -> [f64; MUSCLE_COUNT] {
+            std::array::from_fn(|m| (voluntary[m] + feedback[m]).clamp(0.0, 1.0))
+        };
+        let excitation = match p.controller_mode {
+            ControllerMode::Paper if self.describing_amplitude > 0.0 => {
+                with_voluntary(describing_excitations(
+                    elbow_pid.output,
+                    forearm_pid.output,
+                    self.inputs.cocontraction,
+                    self.describing_amplitude,
+                ))
+            }
             ControllerMode::Paper => excitations(
                 elbow_pid.output,
                 forearm_pid.output,
@@ -2125,18 +2133,12 @@ impl Arm {
             // Human mode: the feedback's moment demands, allocated as the
             // internal model allocates the voluntary ones (co-contraction
             // is in the voluntary command).
-            ControllerMode::Human => match &allocation {
+            ControllerMode::Human => with_voluntary(match &allocation {
                 Some((wanted, allocation)) => {
                     feedback_excitations(allocation, wanted, elbow_pid.output, forearm_pid.output)
                 }
                 None => [0.0; MUSCLE_COUNT],
-            },
-        };
-        let excitation: [f64; MUSCLE_COUNT] = match p.controller_mode {
-            // The paper's excitations are clamped already (and there is no
-            // voluntary command to add).
-            ControllerMode::Paper if self.describing_amplitude == 0.0 => feedback,
-            _ => std::array::from_fn(|m| (voluntary[m] + feedback[m]).clamp(0.0, 1.0)),
+            }),
         };
         let m = &state.model;
         let command = Command {

@@ -36,6 +36,11 @@ impl UpperArmMotion {
         }
     }
 
+    /// Neither turning nor accelerating.
+    fn is_still(&self) -> bool {
+        self.flexion_velocity == 0.0 && self.flexion_acceleration == 0.0
+    }
+
     /// The motion `elapsed` seconds on, at constant acceleration until the
     /// rate reaches the accepted limit (then at that rate), and held still
     /// where the angle reaches `flexion_range`: so a long communication step
@@ -45,9 +50,9 @@ impl UpperArmMotion {
         if elapsed == 0.0 {
             return *self;
         }
-        if self.flexion_velocity == 0.0 && self.flexion_acceleration == 0.0 {
-            // Held still (the usual case): the same as below, without the
-            // arithmetic of every rate evaluation.
+        if self.is_still() {
+            // The usual case: the same as below, without the arithmetic of
+            // every rate evaluation.
             return UpperArmMotion::held(self.flexion.clamp(flexion_range.0, flexion_range.1));
         }
         let (q, w, a) = (
@@ -91,7 +96,7 @@ impl UpperArmMotion {
     pub fn elbow_acceleration(&self, length: f64) -> Vector3<f64> {
         // Held still (the usual case): exactly zero, without the sine and
         // cosine of the flexion (a twelfth of a rate evaluation).
-        if self.flexion_velocity == 0.0 && self.flexion_acceleration == 0.0 {
+        if self.is_still() {
             return Vector3::zeros();
         }
         (forearm_axis_derivative(self.flexion) * self.flexion_acceleration

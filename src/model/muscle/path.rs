@@ -44,7 +44,7 @@ pub(super) const MONOMIAL_COUNT: usize = 19;
 
 /// The powers of both angles at one pose and their slopes, from which the
 /// monomials of `MONOMIALS` and their partial derivatives are formed where
-/// they are summed ([`PolynomialSums::at_pose`]): computed once per pose
+/// they are summed (`PolynomialSums::at_pose`): computed once per pose
 /// and shared by all muscles.
 #[derive(Debug, Clone, Copy)]
 pub struct Pose {
@@ -115,9 +115,8 @@ impl<const L: usize> PolynomialSums<L> {
     /// first `M` have mixed terms (θe^i·θp^j with i, j > 0; the others'
     /// are zero: [`PathPolynomial::has_mixed_terms`]) and only the first
     /// `F` terms in θp alone ([`PathPolynomial::has_forearm_terms`]). The
-    /// one summation of
-    /// every path evaluation, so all agree bit for bit (a lane's sum skips
-    /// only terms that would add an exact zero).
+    /// one summation of every path evaluation, so all agree bit for bit (a
+    /// lane's sum skips only terms that would add an exact zero).
     // Index loops over constant ranges: they unroll with the indices folded
     // (the iterator form clippy suggests cost 3-5 % more instructions per
     // simulated second).

@@ -30,7 +30,8 @@ pub struct PathGeometry {
     coefficients: [[f64; MUSCLE_COUNT]; MONOMIAL_COUNT],
     polynomial_count: usize,
     /// How many of the polynomials (the first ones) have mixed terms, and
-    /// how many mixed terms or terms in θp alone.
+    /// how many (again the first ones) have mixed terms or terms in θp
+    /// alone.
     mixed_count: usize,
     forearm_count: usize,
     polynomial_of: [usize; MUSCLE_COUNT],
